@@ -41,15 +41,27 @@ struct ParsePath {
   }
 };
 
+// Deeper documents are refused while parsing: copying, comparing, dumping a document and parsing
+// nested shapes all recurse once per level, and a stack overflow is a crash, not a message
+// (found with tools/fuzz.sh, docs/reliability.md). No scene needs more than a few dozen levels.
+constexpr int kMaxNesting = 256;
+
+void requireNesting(int depth, const std::string& where) {
+  if (depth > kMaxNesting)
+    throw SceneError(where, "nested deeper than " + std::to_string(kMaxNesting) +
+                                " levels of arrays and objects; flatten the value");
+}
+
 // Parses with a callback that rejects duplicate keys (JSON allows them; nlohmann keeps the
-// last silently, which would hide a user's mistake).
+// last silently, which would hide a user's mistake) and too deep nesting.
 json parseText(const std::string& text, const std::string& source) {
   ParsePath path;
-  auto callback = [&](int, json::parse_event_t event, json& parsed) {
+  auto callback = [&](int depth, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
         path.elementStarts();
+        requireNesting(depth, source + ": " + path.pointer());
         path.levels.push_back({event == json::parse_event_t::array_start, -1, "", {}});
         break;
       case json::parse_event_t::object_end:
@@ -97,33 +109,48 @@ json defaultSceneDocument() {
   return parseText(defaultSceneText(), "<embedded default scene>");
 }
 
+json parseSceneText(const std::string& text, const std::string& source) {
+  return parseText(text, source);
+}
+
+json parseOverrideValue(const std::string& text, const std::string& pointer) {
+  try {
+    return json::parse(text, [&](int depth, json::parse_event_t event, json&) {
+      if (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start)
+        requireNesting(depth, pointer);
+      return true;
+    });
+  } catch (const json::parse_error&) {
+    return text;  // a bare word: a string
+  } catch (const json::out_of_range& e) {
+    throw SceneError(pointer, withoutExceptionPrefix(e.what()));
+  }
+}
+
 void applyOverride(json& document, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || assignment.empty() || assignment[0] != '/')
     throw SceneError("--set " + assignment, "expected /json/pointer=value");
   const std::string pointer = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
-  json value;
-  try {
-    value = json::parse(text);
-  } catch (const json::parse_error&) {
-    value = text;  // a bare word: a string
-  } catch (const json::out_of_range& e) {
-    throw SceneError(pointer, withoutExceptionPrefix(e.what()));
-  }
+  setAtPointer(document, pointer, parseOverrideValue(assignment.substr(eq + 1), pointer));
+}
+
+void setAtPointer(json& document, const std::string& pointer, json value) {
   json::json_pointer target;
   try {
     target = json::json_pointer(pointer);
   } catch (const json::exception& e) {
     throw SceneError(pointer, std::string("not a valid JSON pointer (") + e.what() + ")");
   }
-  if (target.empty()) throw SceneError("--set " + assignment, "cannot replace the whole scene");
+  if (target.empty()) throw SceneError(pointer, "cannot replace the whole scene");
   // Walk to the parent, creating optional objects that are missing (a misspelled key is then
   // caught by the parser as an unknown key); array elements must exist.
   const std::string key = target.back();
   std::vector<std::string> tokens;
-  for (json::json_pointer p = target.parent_pointer(); !p.empty(); p = p.parent_pointer())
+  for (json::json_pointer p = target.parent_pointer(); !p.empty(); p = p.parent_pointer()) {
     tokens.insert(tokens.begin(), p.back());
+    requireNesting(static_cast<int>(tokens.size()), pointer);
+  }
   json* node = &document;
   std::string at;
   auto index = [&](const std::string& token, const json& array, bool allow_end) {
@@ -154,13 +181,13 @@ void applyOverride(json& document, const std::string& assignment) {
     at += "/" + token;
   }
   if (node->is_object()) {
-    (*node)[key] = value;
+    (*node)[key] = std::move(value);
   } else if (node->is_array()) {
     const std::size_t i = index(key, *node, true);
     if (i == node->size())
-      node->push_back(value);
+      node->push_back(std::move(value));
     else
-      (*node)[i] = value;
+      (*node)[i] = std::move(value);
   } else {
     throw SceneError(pointer, "cannot set: " + (at.empty() ? std::string("/") : at) +
                                   " is not an object or array");

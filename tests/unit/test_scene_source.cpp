@@ -111,3 +111,38 @@ TEST(TestSceneSource, SceneNamesComeFromFileStems) {
 }
 
 }  // namespace bubblesim
+
+namespace bubblesim {
+
+// Regression (tools/fuzz.sh, docs/reliability.md): 20000 nested unions overflowed the stack in
+// the recursive shape parser, a crash instead of exit 65. Nesting is now bounded while parsing.
+TEST(TestSceneSource, DeepNestingIsASceneErrorNotACrash) {
+  std::string shape = R"({"type": "circle", "center": [0.5, 0.5], "radius": 0.2})";
+  for (int i = 0; i < 20000; ++i) shape = R"({"type": "union", "shapes": [)" + shape + "]}";
+  json base = testing::bubbleScene2D();
+  std::string text = base.dump();
+  const std::string old_shape = base["regions"][0]["shape"].dump();
+  text.replace(text.find(old_shape), old_shape.size(), shape);
+  try {
+    parseScene(parseSceneText(text, "deep.json"), "deep");
+    FAIL() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("nested deeper than"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().rfind("deep.json: /regions/0/shape/shapes/0/", 0), 0u) << e.where();
+  }
+  // The same through --set, and through a --set pointer that would create the nesting.
+  json document = testing::bubbleScene2D();
+  EXPECT_THROW(applyOverride(document, "/regions/0/shape=" + shape), SceneError);
+  std::string pointer;
+  for (int i = 0; i < 20000; ++i) pointer += "/a";
+  EXPECT_THROW(applyOverride(document, pointer + "=1"), SceneError);
+  // Shapes nested a few dozen levels deep still parse.
+  shape = R"({"type": "circle", "center": [0.5, 0.5], "radius": 0.2})";
+  for (int i = 0; i < 40; ++i) shape = R"({"type": "union", "shapes": [)" + shape + "]}";
+  text = base.dump();
+  text.replace(text.find(old_shape), old_shape.size(), shape);
+  EXPECT_EQ(parseScene(parseSceneText(text, "ok.json"), "ok").regions[0].shape.kind,
+            Shape::Kind::kUnion);
+}
+
+}  // namespace bubblesim
