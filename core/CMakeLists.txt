@@ -4,12 +4,25 @@ file(READ ${PROJECT_SOURCE_DIR}/configs/default.json BUBBLESIM_DEFAULT_SCENE)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/default.json)
 configure_file(scene/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
-add_library(bubblesim_core STATIC
+# The scene format on its own, without Eigen, OpenMP or OpenVDB: all the fuzz build
+# (BUBBLESIM_FUZZ, tools/fuzz.sh) compiles.
+add_library(bubblesim_scene STATIC
   scene/json_object.cpp
   scene/scene.cpp
   scene/scene_parser.cpp
   scene/scene_source.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
+  scene/sweep.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
+target_include_directories(bubblesim_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bubblesim_scene PUBLIC JSON_DIAGNOSTICS=1)
+target_link_libraries(bubblesim_scene
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE bubblesim_warnings)
+if(BUBBLESIM_FUZZ)
+  return()
+endif()
+
+add_library(bubblesim_core STATIC
   regions/shape_sdf.cpp
   regions/region_table.cpp
   regions/interface_state.cpp
@@ -20,9 +33,8 @@ add_library(bubblesim_core STATIC
   sim/time_step_limits.cpp
   sim/memory_estimate.cpp)
 target_include_directories(bubblesim_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(bubblesim_core PUBLIC JSON_DIAGNOSTICS=1)
 target_link_libraries(bubblesim_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  PUBLIC bubblesim_scene Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE bubblesim_warnings)
 
 add_library(bubblesim_io STATIC

@@ -2,6 +2,7 @@ add_executable(bubblesim
   main.cpp
   run_command.cpp
   validate_command.cpp
+  sweep_command.cpp
   info_command.cpp
   scene_loading.cpp
   scene_summary.cpp

@@ -1,7 +1,8 @@
-// \brief The subcommands of `bubblesim`: run, validate, info. Each returns an exit code or
+// \brief The subcommands of `bubblesim`: run, validate, sweep, info. Each returns an exit code or
 // throws one of the user-facing errors that main() maps to exit codes.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,36 @@ struct RunOptions {
   SceneInput scene;
   std::string out;     // --out; empty: the scene's output.folder, else out/<scene name>
   std::string frames;  // --frames A-B or N; empty: all
-  int threads = 0;     // 0: the machine's default
+  int threads = -1;    // --threads; -1: not given (SLURM_CPUS_PER_TASK, else all cores)
   std::string backend = "auto";
+  std::string max_memory;         // --max-memory SIZE; empty: no cap
+  std::vector<std::string> vary;  // --vary /pointer=v1,v2,...: run one variant
+  std::string task_index;         // --task-index I; empty: SLURM_ARRAY_TASK_ID
 };
+
+struct ValidateOptions {
+  SceneInput scene;
+  std::string max_memory;
+};
+
+struct SweepOptions {
+  SceneInput scene;
+  std::vector<std::string> vary;
+  std::string out;  // empty: print the table only
+  std::string max_memory;
+};
+
+// "42" -> 42: digits only (no sign, no spaces), at most 18 of them; nullopt otherwise. For
+// indices and counts from options and environment variables.
+inline std::optional<long long> parseWholeNumber(const std::string& text) {
+  if (text.empty() || text.size() > 18) return std::nullopt;
+  long long n = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    n = n * 10 + (c - '0');
+  }
+  return n;
+}
 
 // A user error that is not a scene error: carries its exit code.
 struct CommandError {
@@ -27,7 +55,8 @@ struct CommandError {
 };
 
 int runCommand(const RunOptions& options);
-int validateCommand(const SceneInput& input);
+int validateCommand(const ValidateOptions& options);
+int sweepCommand(const SweepOptions& options);
 int infoCommand(const std::string& path);
 
 }  // namespace bubblesim

@@ -5,7 +5,7 @@
 namespace bubblesim::exit_code {
 
 constexpr int kOk = 0;
-constexpr int kUsage = 64;         // an option value that contradicts the scene (--frames)
+constexpr int kUsage = 64;         // an option contradicting the scene/sweep, a bad SLURM_* value
 constexpr int kBadScene = 65;      // malformed, misspelled or impossible scene
 constexpr int kNoInput = 66;       // scene or VDB file missing or unreadable
 constexpr int kUnavailable = 69;   // --backend cuda without a GPU or without a CUDA build

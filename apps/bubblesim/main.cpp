@@ -15,6 +15,9 @@
 
 namespace {
 
+constexpr const char* kMaxMemoryHelp =
+    "Refuse a scene whose host memory estimate exceeds SIZE (bytes, or K/M/G/T, e.g. 8G)";
+
 int fail(int code, const std::string& message) {
   std::cerr << "bubblesim: error: " << message << "\n";
   return code;
@@ -34,22 +37,53 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out,
                       "Output folder (default: scene output.folder, else out/<name>)");
   run_cmd->add_option("--frames", run.frames, "Frames to write: A-B or N (simulation starts at 1)");
-  run_cmd->add_option("--threads", run.threads, "Threads for OpenMP and TBB (default: all cores)")
+  run_cmd
+      ->add_option("--threads", run.threads,
+                   "Threads for OpenMP and TBB (default: SLURM_CPUS_PER_TASK, else all cores)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--backend", run.backend, "Volume solver backend")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   run_cmd->add_option("--set", run.scene.overrides, "Override a scene value: /json/pointer=value")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-
-  SceneInput validate;
-  CLI::App* validate_cmd =
-      app.add_subcommand("validate", "Parse and check a scene without simulating");
-  validate_cmd->add_option("scene", validate.path, "Scene JSON file (default: the embedded scene)");
-  validate_cmd
-      ->add_option("--set", validate.overrides, "Override a scene value: /json/pointer=value")
+  run_cmd->add_option("--max-memory", run.max_memory, kMaxMemoryHelp);
+  run_cmd
+      ->add_option("--vary", run.vary,
+                   "Run one variant of this sweep (see `bubblesim sweep`): /json/pointer=v1,v2,...")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  run_cmd->add_option("--task-index", run.task_index,
+                      "Which variant of --vary, from 0 (default: SLURM_ARRAY_TASK_ID); output goes "
+                      "to <out>/variant_<i>");
+
+  ValidateOptions validate;
+  CLI::App* validate_cmd =
+      app.add_subcommand("validate", "Parse and check a scene without simulating");
+  validate_cmd->add_option("scene", validate.scene.path,
+                           "Scene JSON file (default: the embedded scene)");
+  validate_cmd
+      ->add_option("--set", validate.scene.overrides, "Override a scene value: /json/pointer=value")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  validate_cmd->add_option("--max-memory", validate.max_memory, kMaxMemoryHelp);
+
+  SweepOptions sweep;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "Expand and check the variants of a parameter sweep (cartesian product of --vary)");
+  sweep_cmd->add_option("scene", sweep.scene.path, "Scene JSON file (default: the embedded scene)");
+  sweep_cmd
+      ->add_option("--vary", sweep.vary,
+                   "Values of one scene value: /json/pointer=v1,v2,... (commas inside [] {} \"\" "
+                   "do not split); the last --vary varies fastest")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->required();
+  sweep_cmd->add_option("--set", sweep.scene.overrides, "Override a scene value in every variant")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sweep_cmd->add_option("--out", sweep.out,
+                        "Write variant_<i>.json and manifest.json here (default: print only)");
+  sweep_cmd->add_option("--max-memory", sweep.max_memory, kMaxMemoryHelp);
 
   std::string info_path;
   CLI::App* info_cmd = app.add_subcommand("info", "Describe an OpenVDB frame or a scene file");
@@ -64,6 +98,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return runCommand(run);
     if (*validate_cmd) return validateCommand(validate);
+    if (*sweep_cmd) return sweepCommand(sweep);
     if (*info_cmd) return infoCommand(info_path);
   } catch (const SceneError& e) {
     return fail(exit_code::kBadScene, e.what());

@@ -1,8 +1,11 @@
 // \brief `bubblesim run`: load and check the scene, then (only then) create the output folder,
 // simulate frame by frame and write each frame, the report and the resolved scene atomically.
+#include <sys/stat.h>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 
 #include "apps/bubblesim/backend.h"
@@ -18,6 +21,7 @@
 #include "core/io/run_report.h"
 #include "core/regions/initial_interfaces.h"
 #include "core/regions/region_statistics.h"
+#include "core/scene/scene_error.h"
 #include "core/sim/memory_estimate.h"
 #include "core/sim/simulation.h"
 #include "core/sim/stage_plan.h"
@@ -44,6 +48,20 @@ struct FrameRange {
   int first = 1;
   int last = 1;
 };
+
+// What a run adds to the scene: where --threads came from and, for one variant of a --vary
+// sweep, its index and values (the output goes to <folder>/variant_<i>).
+struct RunContext {
+  std::string threads_source;
+  std::string folder_suffix;
+  nlohmann::json variant;  // null unless --vary
+  std::string variant_line;
+};
+
+std::uint64_t fileBytes(const std::string& path) {
+  struct stat info {};
+  return stat(path.c_str(), &info) == 0 ? static_cast<std::uint64_t>(info.st_size) : 0;
+}
 
 FrameRange parseFrames(const std::string& text, int scene_frames) {
   FrameRange range{1, scene_frames};
@@ -77,19 +95,21 @@ FrameRange parseFrames(const std::string& text, int scene_frames) {
 }
 
 template <int D>
-int simulate(const Scene& scene, const RunOptions& options, const FrameRange& range,
-             const Backend& backend, const ThreadLimit& threads) {
+int simulate(const Scene& scene, const RunOptions& options, const RunContext& context,
+             const FrameRange& range, const Backend& backend, const ThreadLimit& threads) {
   const Grid<D> grid = sceneGrid<D>(scene);
   SimState<D> state;
   state.grid = grid;
   state.interfaces = buildInitialInterfaces<D>(scene, grid);  // last scene check (overlaps)
   state.velocity = MacField<D>(grid);
   state.interface_curvature = MacField<D>(grid);
+  const FrameSizeEstimate frame_size = estimateFrameSize(state.interfaces, scene.output, grid);
 
   // Nothing is created on disk before the scene has passed every check.
-  const std::string folder = !options.out.empty()           ? options.out
-                             : !scene.output.folder.empty() ? scene.output.folder
-                                                            : "out/" + scene.name;
+  std::string folder = !options.out.empty()           ? options.out
+                       : !scene.output.folder.empty() ? scene.output.folder
+                                                      : "out/" + scene.name;
+  folder += context.folder_suffix;
   if (g_stop.load())
     throw CommandError{exit_code::kStopped, "stopped by signal " + std::to_string(g_signal.load()) +
                                                 " before the first frame; nothing was written"};
@@ -98,16 +118,19 @@ int simulate(const Scene& scene, const RunOptions& options, const FrameRange& ra
 
   nlohmann::json machine = describeHost();
   machine["threads"] = threads.threads();
+  machine["threads_source"] = context.threads_source;
   machine["backend"] = backend.name;
   machine["device"] = backend.device;
   machine["bubblesim_version"] = bubblesimVersion();
-  const nlohmann::json scene_info = {
+  nlohmann::json scene_info = {
       {"name", scene.name},
       {"hash", scene.hash},
       {"source", options.scene.path.empty() ? "<default>" : options.scene.path},
       {"resolved", "scene.resolved.json"},
       {"dimension", scene.dimension}};
+  if (!context.variant.is_null()) scene_info["variant"] = context.variant;
   RunReport report(folder + "/report.json", scene_info, machine);
+  report.setEstimatedFrameBytes(static_cast<std::uint64_t>(std::llround(frame_size.bytes)));
 
   Simulation<D> sim(scene, std::move(state));
   StageResources resources;
@@ -115,12 +138,14 @@ int simulate(const Scene& scene, const RunOptions& options, const FrameRange& ra
   const FrameWriter<D> writer(folder, scene.output, grid);
   Progress progress(range.first, range.last);
 
-  progress.message("bubblesim " + std::string(bubblesimVersion()) + ": scene \"" + scene.name +
-                   "\" (" + std::to_string(scene.dimension) + "D, " +
-                   std::to_string(grid.cellCount()) + " cells, " +
-                   std::to_string(sim.state().interfaces.table.size()) + " regions), backend " +
-                   backend.name + (backend.note.empty() ? "" : " (" + backend.note + ")") + ", " +
-                   std::to_string(threads.threads()) + " threads");
+  progress.message(
+      "bubblesim " + std::string(bubblesimVersion()) + ": scene \"" + scene.name + "\" (" +
+      std::to_string(scene.dimension) + "D, " + std::to_string(grid.cellCount()) + " cells, " +
+      std::to_string(sim.state().interfaces.table.size()) + " regions), backend " + backend.name +
+      (backend.note.empty() ? "" : " (" + backend.note + ")") + ", " +
+      std::to_string(threads.threads()) + " threads" +
+      (context.threads_source == "SLURM_CPUS_PER_TASK" ? " (SLURM_CPUS_PER_TASK)" : ""));
+  if (!context.variant_line.empty()) progress.message(context.variant_line);
   std::string stages;
   for (const std::string& s : sim.stageNames()) stages += " " + s;
   progress.message("stages:" + (stages.empty() ? std::string(" none (nothing moves)") : stages));
@@ -158,6 +183,7 @@ int simulate(const Scene& scene, const RunOptions& options, const FrameRange& ra
       const FrameInfo info{stats.frame, stats.time, scene.name, scene.hash};
       try {
         record.file = writer.write(sim.state().interfaces, sim.state().velocity, info);
+        record.bytes = fileBytes(record.file);
       } catch (const std::exception& e) {
         report.setStatus(std::string("failed: ") + e.what());
         report.write();
@@ -188,18 +214,49 @@ int simulate(const Scene& scene, const RunOptions& options, const FrameRange& ra
   return exit_code::kOk;
 }
 
+int runScene(const Scene& scene, const RunOptions& options, const RunContext& context,
+             const ThreadLimit& threads) {
+  requireAvailableStages(scene);
+  const FrameRange range = parseFrames(options.frames, scene.time.frames);
+  const Backend backend = resolveBackend(options.backend);
+  requireHostMemory(scene, maxMemoryBytes(options.max_memory));
+  return scene.dimension == 2 ? simulate<2>(scene, options, context, range, backend, threads)
+                              : simulate<3>(scene, options, context, range, backend, threads);
+}
+
 }  // namespace
 
 int runCommand(const RunOptions& options) {
   installStopHandlers();  // first: a signal during set-up must stop cleanly too
-  const ThreadLimit threads(options.threads);
-  const Scene scene = loadScene(options.scene);
-  requireAvailableStages(scene);
-  const FrameRange range = parseFrames(options.frames, scene.time.frames);
-  const Backend backend = resolveBackend(options.backend);
-  requireHostMemory(scene);
-  return scene.dimension == 2 ? simulate<2>(scene, options, range, backend, threads)
-                              : simulate<3>(scene, options, range, backend, threads);
+  const ThreadChoice choice = chooseThreads(options.threads, std::getenv("SLURM_CPUS_PER_TASK"));
+  const ThreadLimit threads(choice.threads);
+  maxMemoryBytes(options.max_memory);  // a bad size is reported before the scene is read
+  RunContext context;
+  context.threads_source = choice.source;
+  if (options.vary.empty()) {
+    if (!options.task_index.empty())
+      throw CommandError{exit_code::kUsage, "--task-index " + options.task_index +
+                                                ": needs --vary (the sweep to pick a variant of)"};
+    return runScene(loadScene(options.scene), options, context, threads);
+  }
+  const SweepPlan plan = loadSweep(options.scene, options.vary);
+  const std::size_t index =
+      chooseTaskIndex(options.task_index, std::getenv("SLURM_ARRAY_TASK_ID"), plan.sweep.size());
+  try {
+    const Scene scene = variantScene(plan, index);
+    context.folder_suffix = "/variant_" + std::to_string(index);
+    context.variant = {{"index", index},
+                       {"count", plan.sweep.size()},
+                       {"values", variantValues(plan, index)},
+                       {"seed", scene.seed},
+                       {"base_hash", plan.base.hash}};
+    context.variant_line = "variant " + std::to_string(index) + " of " +
+                           std::to_string(plan.sweep.size()) + ": " + plan.sweep.describe(index) +
+                           " (seed " + std::to_string(scene.seed) + ")";
+    return runScene(scene, options, context, threads);
+  } catch (const SceneError& e) {
+    throw SceneError(variantLabel(plan, index), e.what());
+  }
 }
 
 }  // namespace bubblesim

@@ -19,7 +19,7 @@ void printVector(std::ostream& out, const Point& p, int d) {
 }
 
 template <int D>
-void printRegions(const Scene& scene, std::ostream& out) {
+FrameSizeEstimate printRegions(const Scene& scene, std::ostream& out) {
   const Grid<D> grid = sceneGrid<D>(scene);
   const InterfaceState<D> state = buildInitialInterfaces<D>(scene, grid);
   const char* unit = D == 2 ? "m^2" : "m^3";
@@ -41,11 +41,22 @@ void printRegions(const Scene& scene, std::ostream& out) {
       out << "  WARNING: more than /time/max_substeps = " << scene.time.max_substeps;
     out << "\n";
   }
+  return estimateFrameSize(state, scene.output, grid);
+}
+
+template <int D>
+FrameSizeEstimate outputFrame(const Scene& scene) {
+  const Grid<D> grid = sceneGrid<D>(scene);
+  return estimateFrameSize(buildInitialInterfaces<D>(scene, grid), scene.output, grid);
 }
 
 }  // namespace
 
-void printSceneSummary(const Scene& scene, std::ostream& out) {
+FrameSizeEstimate estimateOutputFrame(const Scene& scene) {
+  return scene.dimension == 2 ? outputFrame<2>(scene) : outputFrame<3>(scene);
+}
+
+void printSceneSummary(const Scene& scene, std::ostream& out, double max_memory) {
   const int d = scene.dimension;
   const DomainSpec& dom = scene.domain;
   std::size_t cells = 1;
@@ -70,10 +81,8 @@ void printSceneSummary(const Scene& scene, std::ostream& out) {
     out << " " << p.name << " (" << toString(p.kind) << ", rho " << p.density << ", mu "
         << p.viscosity << ")";
   out << "\n";
-  if (d == 2)
-    printRegions<2>(scene, out);
-  else
-    printRegions<3>(scene, out);
+  const FrameSizeEstimate frame =
+      d == 2 ? printRegions<2>(scene, out) : printRegions<3>(scene, out);
   out << "boundary:    ";
   const char* axes = "xyz";
   for (int a = 0; a < d; ++a)
@@ -90,12 +99,18 @@ void printSceneSummary(const Scene& scene, std::ostream& out) {
         << (s.available ? "available      " : "not in this version yet") << "  (" << s.reason
         << ")\n";
   out << "memory:       about " << formatBytes(estimateHostBytes(scene)) << " host (available "
-      << formatBytes(static_cast<double>(availableHostBytes())) << ")\n";
+      << formatBytes(static_cast<double>(availableHostBytes()))
+      << (max_memory > 0 ? ", --max-memory " + formatBytes(max_memory) : std::string()) << ")\n";
   out << "output:       grids";
   if (scene.output.surface) out << " surface";
   if (scene.output.regions) out << " one-per-region";
   if (scene.output.velocity) out << " vel";
   out << ", files " << scene.output.prefix << ".NNNN.vdb\n";
+  out << "output size:  about " << std::llround(frame.bytes) << " bytes per frame ("
+      << formatBytes(frame.bytes) << "; " << frame.voxels << " voxels in " << frame.leaves
+      << " leaves of " << frame.grids << " grid(s), before compression), "
+      << std::llround(frame.bytes * scene.time.frames) << " bytes for " << scene.time.frames
+      << " frames\n";
 }
 
 }  // namespace bubblesim

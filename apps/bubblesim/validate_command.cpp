@@ -11,12 +11,14 @@
 
 namespace bubblesim {
 
-int validateCommand(const SceneInput& input) {
+int validateCommand(const ValidateOptions& options) {
+  const double max_memory = maxMemoryBytes(options.max_memory);
+  const SceneInput& input = options.scene;
   const Scene scene = loadScene(input);
   requireAvailableStages(scene);
-  requireHostMemory(scene);
+  requireHostMemory(scene, max_memory);
   std::ostringstream summary;  // printed only once every check has passed
-  printSceneSummary(scene, summary);
+  printSceneSummary(scene, summary, max_memory);
   std::cout << summary.str()
             << "ok: " << (input.path.empty() ? std::string("<default scene>") : input.path)
             << " is a valid scene\n";

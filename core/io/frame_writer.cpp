@@ -1,7 +1,9 @@
 #include "core/io/frame_writer.h"
 
+#include <array>
 #include <cstdio>
 #include <set>
+#include <vector>
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/SignedFloodFill.h>
@@ -21,6 +23,23 @@ const char* bubblesimVersion() {
 
 namespace {
 
+// Calls f(c) for every cell lo <= c < hi, x fastest.
+template <int D, typename F>
+void forEachCell(const Index<D>& lo, const Index<D>& hi, F&& f) {
+  for (int a = 0; a < D; ++a)
+    if (lo[a] >= hi[a]) return;
+  Index<D> c = lo;
+  while (true) {
+    f(c);
+    int a = 0;
+    for (; a < D; ++a) {
+      if (++c[a] < hi[a]) break;
+      c[a] = lo[a];
+    }
+    if (a == D) return;
+  }
+}
+
 template <int D>
 openvdb::Coord toCoord(const Index<D>& c) {
   return openvdb::Coord(c[0], c[1], D == 3 ? c[D - 1] : 0);
@@ -37,22 +56,54 @@ openvdb::FloatGrid::Ptr levelSetGrid(const std::string& name, const Grid<D>& gri
   out->setGridClass(openvdb::GRID_LEVEL_SET);
   out->setTransform(transform);
   auto accessor = out->getAccessor();
-  Index<D> c = lo;
-  bool any = true;
-  for (int a = 0; a < D; ++a) any = any && lo[a] < hi[a];
-  while (any) {
+  forEachCell<D>(lo, hi, [&](const Index<D>& c) {
     const float v = value(c);
     if (std::abs(v) < background) accessor.setValue(toCoord<D>(c), v);
-    int a = 0;
-    for (; a < D; ++a) {
-      if (++c[a] < hi[a]) break;
-      c[a] = lo[a];
-    }
-    if (a == D) break;
-  }
+  });
   openvdb::tools::signedFloodFill(out->tree());
   return out;
 }
+
+// Counts the voxels and leaf nodes of one grid for estimateFrameSize(): the cells [lo, hi) for
+// which `active` holds.
+template <int D>
+class GridCount {
+ public:
+  explicit GridCount(const Grid<D>& grid) {
+    for (int a = 0; a < D; ++a) leaf_res_[a] = (grid.resolution()[a] + kLeafDim - 1) / kLeafDim;
+  }
+  template <typename Active>
+  void add(const Index<D>& lo, const Index<D>& hi, Active&& active, FrameSizeEstimate& total,
+           double value_bytes) {
+    std::size_t leaf_count = 1;
+    for (int a = 0; a < D; ++a) leaf_count *= static_cast<std::size_t>(leaf_res_[a]);
+    std::vector<char> leaf_used(leaf_count, 0);
+    std::size_t voxels = 0, leaves = 0;
+    forEachCell<D>(lo, hi, [&](const Index<D>& c) {
+      if (!active(c)) return;
+      ++voxels;
+      std::size_t leaf = 0;
+      for (int a = D - 1; a >= 0; --a) leaf = leaf * leaf_res_[a] + c[a] / kLeafDim;
+      if (!leaf_used[leaf]) {
+        leaf_used[leaf] = 1;
+        ++leaves;
+      }
+    });
+    total.grids += 1;
+    total.voxels += voxels;
+    total.leaves += leaves;
+    total.bytes += kGridBytes + static_cast<double>(voxels) * value_bytes +
+                   static_cast<double>(leaves) * kLeafBytes;
+  }
+
+ private:
+  static constexpr int kLeafDim = 8;  // openvdb::FloatTree::LeafNodeType::DIM
+  // Measured on OpenVDB 10 files: per leaf its value mask twice and a selection mask with
+  // per-chunk headers; per grid the name, transform, metadata and the upper tree levels.
+  static constexpr double kLeafBytes = 200.0;
+  static constexpr double kGridBytes = 10000.0;
+  std::array<int, 3> leaf_res_{1, 1, 1};
+};
 
 }  // namespace
 
@@ -155,7 +206,38 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   return path;
 }
 
+template <int D>
+FrameSizeEstimate estimateFrameSize(const InterfaceState<D>& interfaces, const OutputSpec& spec,
+                                    const Grid<D>& grid) {
+  FrameSizeEstimate total;
+  GridCount<D> count(grid);
+  const float background = static_cast<float>(3.0 * grid.dx());  // as levelSetGrid()
+  const Index<D> all_lo = Index<D>::Zero();
+  const Index<D> all_hi = grid.resolution();
+  if (spec.surface) {
+    const Field<float, D> surface = mergedSurface(interfaces);
+    count.add(
+        all_lo, all_hi, [&](const Index<D>& c) { return std::abs(surface(c)) < background; }, total,
+        sizeof(float));
+  }
+  if (spec.regions) {
+    for (const RegionalLevelSet<D>& phi : interfaces.phi)
+      count.add(
+          phi.lo(), phi.hi(),
+          [&](const Index<D>& c) { return std::abs(phi.value(c)) < background; }, total,
+          sizeof(float));
+  }
+  if (spec.velocity)
+    count.add(
+        all_lo, all_hi, [](const Index<D>&) { return true; }, total, 3 * sizeof(float));
+  return total;
+}
+
 template class FrameWriter<2>;
 template class FrameWriter<3>;
+template FrameSizeEstimate estimateFrameSize<2>(const InterfaceState<2>&, const OutputSpec&,
+                                                const Grid<2>&);
+template FrameSizeEstimate estimateFrameSize<3>(const InterfaceState<3>&, const OutputSpec&,
+                                                const Grid<3>&);
 
 }  // namespace bubblesim

@@ -5,6 +5,7 @@
 // verify, then renamed into place.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,20 @@ class FrameWriter {
   Grid<D> grid_;
   std::unique_ptr<Impl> impl_;
 };
+
+// The size of the frame file write() makes of `interfaces`, from the narrow-band voxel counts of
+// the grids it stores (|φ| < 3·dx; `vel` over every cell, as a flow can move all of it) and their
+// 8³ leaf nodes; values are counted uncompressed, so Blosc usually makes the file smaller.
+struct FrameSizeEstimate {
+  int grids = 0;
+  std::size_t voxels = 0;  // active voxels, all grids
+  std::size_t leaves = 0;  // leaf nodes, all grids
+  double bytes = 0.0;
+};
+
+template <int D>
+FrameSizeEstimate estimateFrameSize(const InterfaceState<D>& interfaces, const OutputSpec& spec,
+                                    const Grid<D>& grid);
 
 // The version string written into every file's metadata.
 const char* bubblesimVersion();

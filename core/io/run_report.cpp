@@ -28,11 +28,29 @@ void RunReport::addFrame(const FrameRecord& r) {
     row["regions"].push_back(std::move(region));
   }
   row["file"] = r.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.file);
+  row["bytes"] = r.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.bytes);
   frames_.push_back(std::move(row));
 }
 
 nlohmann::json RunReport::toJson() const {
-  return {{"status", status_}, {"scene", scene_}, {"machine", machine_}, {"frames", frames_}};
+  std::uint64_t written = 0;
+  std::uint64_t files = 0;
+  for (const nlohmann::json& row : frames_)
+    if (row.at("bytes").is_number()) {
+      written += row.at("bytes").get<std::uint64_t>();
+      ++files;
+    }
+  const nlohmann::json output = {
+      {"estimated_bytes_per_frame", estimated_frame_bytes_},
+      {"files", files},
+      {"bytes_written", written},
+      {"bytes_per_frame",
+       files > 0 ? nlohmann::json((written + files / 2) / files) : nlohmann::json(nullptr)}};
+  return {{"status", status_},
+          {"scene", scene_},
+          {"machine", machine_},
+          {"frames", frames_},
+          {"output", output}};
 }
 
 void RunReport::write() const {

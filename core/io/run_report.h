@@ -1,8 +1,10 @@
-// \brief report.json in the output folder: the scene, the machine and one row per frame (time,
-// wall seconds, substeps, binding dt limit, seconds per stage, region volumes). Rewritten
+// \brief report.json in the output folder: the scene, the machine, one row per frame (time,
+// wall seconds, substeps, binding dt limit, seconds per stage, region volumes, file and its bytes)
+// and the output size (estimated and actual bytes per frame). Rewritten
 // atomically after every frame so a reader always sees a complete document.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,7 +32,8 @@ struct FrameRecord {
   std::map<std::string, double> stages;
   std::map<std::string, double> diagnostics;  // e.g. "projection.pressure_iterations"
   std::vector<RegionVolume> regions;
-  std::string file;  // empty when the frame was simulated but not written (--frames)
+  std::string file;         // empty when the frame was simulated but not written (--frames)
+  std::uint64_t bytes = 0;  // size of `file`
 };
 
 class RunReport {
@@ -38,6 +41,8 @@ class RunReport {
   RunReport(std::string path, nlohmann::json scene, nlohmann::json machine);
   void addFrame(const FrameRecord& record);
   void setStatus(const std::string& status) { status_ = status; }
+  // The frame size `validate` estimates (estimateFrameSize), beside the sizes written.
+  void setEstimatedFrameBytes(std::uint64_t bytes) { estimated_frame_bytes_ = bytes; }
   nlohmann::json toJson() const;
   void write() const;  // throws IoError
 
@@ -47,6 +52,7 @@ class RunReport {
   nlohmann::json machine_;
   nlohmann::json frames_ = nlohmann::json::array();
   std::string status_ = "running";
+  std::uint64_t estimated_frame_bytes_ = 0;
 };
 
 }  // namespace bubblesim

@@ -1,5 +1,7 @@
 #include "core/sim/memory_estimate.h"
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -69,14 +71,42 @@ std::string formatBytes(double bytes) {
   return text;
 }
 
-void requireHostMemory(const Scene& scene) {
+void requireHostMemory(const Scene& scene, double max_bytes) {
   const double need = estimateHostBytes(scene);
   const double have = static_cast<double>(availableHostBytes());
+  if (max_bytes > 0 && need > max_bytes && (have <= 0 || max_bytes <= have))
+    throw SceneError("/domain/resolution", "the scene needs about " + formatBytes(need) +
+                                               " of host memory but --max-memory caps it at " +
+                                               formatBytes(max_bytes) +
+                                               "; lower the resolution or raise --max-memory");
   if (have > 0 && need > have)
     throw SceneError("/domain/resolution",
                      "the scene needs about " + formatBytes(need) + " of host memory but " +
                          formatBytes(have) +
                          " are available; lower the resolution or run on a larger machine");
+}
+
+double parseByteSize(const std::string& text) {
+  std::size_t used = 0;
+  double value = -1.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return -1.0;
+  }
+  if (!(value >= 0) || !std::isfinite(value) || !std::isdigit(static_cast<unsigned char>(text[0])))
+    return -1.0;
+  std::string unit = text.substr(used);
+  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const std::string prefixes = "KMGT";
+  double scale = 1.0;
+  if (!unit.empty() && unit != "B") {
+    const auto p = prefixes.find(unit[0]);
+    const std::string rest = unit.substr(1);
+    if (p == std::string::npos || !(rest.empty() || rest == "B" || rest == "IB")) return -1.0;
+    for (std::size_t i = 0; i <= p; ++i) scale *= 1024.0;
+  }
+  return value * scale;
 }
 
 }  // namespace bubblesim

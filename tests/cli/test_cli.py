@@ -10,8 +10,8 @@ error, or the path), and (iii) that the --out folder is neither created nor touc
 runs once with --out naming a folder that does not exist and once with --out naming a folder
 that holds a sentinel file.
 
-Exit codes (apps/bubblesim/exit_codes.h): 0 ok, 64 --frames contradicting the scene, 65 bad
-scene, 66 missing input, 69 --backend cuda unusable, 73 cannot create output, 74 I/O error,
+Exit codes (apps/bubblesim/exit_codes.h): 0 ok, 64 an option contradicting the scene or the
+sweep (--frames, --task-index, SLURM_* variables, --max-memory), 65 bad scene, 66 missing input, 69 --backend cuda unusable, 73 cannot create output, 74 I/O error,
 75 stopped by a signal; CLI11's own usage errors are 100+.
 
 Needs /usr/bin/python3 with pyopenvdb (Debian's python3-openvdb) for the SIGTERM case.
@@ -57,12 +57,19 @@ TINY = {
 }
 
 FRAME_KEYS = {"frame", "time", "wall_s", "substeps", "dt_limit", "stages", "diagnostics", "regions",
-              "file"}
+              "file", "bytes"}
+
+# The batch variables bubblesim reads; the tests set them explicitly, never inherit them.
+SLURM_VARIABLES = ("SLURM_ARRAY_TASK_ID", "SLURM_CPUS_PER_TASK")
 
 
-def bubblesim(*args, timeout=60, cwd=None):
+def bubblesim(*args, timeout=60, cwd=None, env=None):
+    full_env = None
+    if env is not None:
+        full_env = dict(os.environ)
+        full_env.update(env)
     return subprocess.run([BINARY, *args], capture_output=True, text=True, timeout=timeout,
-                          cwd=cwd)
+                          cwd=cwd, env=full_env)
 
 
 def snapshot(folder):
@@ -139,12 +146,12 @@ class CliTestCase(unittest.TestCase):
                         "expected the error to point at %s (or a parent), got:\n%s"
                         % (pointer, line))
 
-    def assert_run_fails(self, args, code, where, *what):
+    def assert_run_fails(self, args, code, where, *what, env=None):
         """Runs `bubblesim run ARGS --out X` with X absent, then X holding a sentinel file.
 
         Returns the first CompletedProcess."""
         fresh = os.path.join(self.tmp, "out_fresh")
-        proc = bubblesim("run", *args, "--out", fresh)
+        proc = bubblesim("run", *args, "--out", fresh, env=env)
         self.assertEqual(proc.returncode, code,
                          "exit code: stdout:\n%s\nstderr:\n%s" % (proc.stdout, proc.stderr))
         if where is not None:  # None: the caller checks the place itself
@@ -158,7 +165,7 @@ class CliTestCase(unittest.TestCase):
             f.write("do not touch\n")
         before = snapshot(kept)
         mtime = os.stat(kept).st_mtime_ns
-        proc2 = bubblesim("run", *args, "--out", kept)
+        proc2 = bubblesim("run", *args, "--out", kept, env=env)
         self.assertEqual(proc2.returncode, code, proc2.stderr)
         self.assertEqual(self.error_line(proc2), self.error_line(proc))
         self.assertEqual(snapshot(kept), before, "a failing run changed the --out folder")
@@ -567,12 +574,250 @@ class GoodPaths(CliTestCase):
             self.assertTrue(row["file"].endswith(name))
 
 
+class Batch(CliTestCase):
+    """Sweeps (--vary), Slurm variables, output size and --max-memory (docs/batch.md)."""
+
+    def sweep(self, *args, out=None, env=None):
+        scene = self.write("tiny.json", TINY)
+        extra = ["--out", out] if out else []
+        return bubblesim("sweep", scene, *args, *extra, env=env)
+
+    def rows(self, proc):
+        """The table rows of `bubblesim sweep`: lists of cells, header first."""
+        lines = proc.stdout.splitlines()
+        start = next(i for i, l in enumerate(lines) if l.startswith("index"))
+        return [l.split() for l in lines[start:] if l and not l.startswith("wrote")]
+
+    def read_json(self, *parts):
+        with open(os.path.join(*parts)) as f:
+            return json.load(f)
+
+    def test_sweep_is_the_product_with_the_last_vary_fastest(self):
+        out = os.path.join(self.tmp, "sweep")
+        proc = self.sweep("--vary", "/time/frames=1,2", "--vary", "/surface_tension=0,0.01,0.02",
+                          out=out)
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertIn("6 variant(s)", proc.stdout)
+        rows = self.rows(proc)
+        self.assertEqual(rows[0][:5], ["index", "/time/frames", "/surface_tension", "seed", "hash"])
+        self.assertEqual([r[:3] for r in rows[1:]],
+                         [["0", "1", "0"], ["1", "1", "0.01"], ["2", "1", "0.02"],
+                          ["3", "2", "0"], ["4", "2", "0.01"], ["5", "2", "0.02"]])
+        self.assertEqual(sorted(os.listdir(out)),
+                         ["manifest.json"] + ["variant_%d.json" % i for i in range(6)])
+        manifest = self.read_json(out, "manifest.json")
+        self.assertEqual(manifest["count"], 6)
+        self.assertTrue(manifest["base"]["path"].endswith("tiny.json"))
+        self.assertEqual([v["values"] for v in manifest["variants"]][4],
+                         {"/time/frames": 2, "/surface_tension": 0.01})
+        for i, v in enumerate(manifest["variants"]):
+            self.assertEqual(v["index"], i)
+            self.assertEqual(rows[i + 1][3:5], [str(v["seed"]), v["hash"]])
+            scene = self.read_json(out, v["file"])
+            self.assertEqual(scene["time"]["frames"], v["values"]["/time/frames"])
+            self.assertEqual(scene["seed"], v["seed"])
+            # Each variant file is a valid scene with the hash the manifest gives.
+            check = bubblesim("validate", os.path.join(out, v["file"]))
+            self.assertEqual(check.returncode, OK, check.stderr)
+            self.assertIn("(hash %s)" % v["hash"], check.stdout)
+        self.assertEqual(len({v["hash"] for v in manifest["variants"]}), 6)
+
+    def test_sweep_array_values_and_commas(self):
+        proc = self.sweep("--vary", "/domain/resolution=[16,16],[32,32]", "--vary",
+                          '/output/prefix="a",b')
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertEqual([r[:3] for r in self.rows(proc)[1:]],
+                         [["0", "[16,16]", '"a"'], ["1", "[16,16]", "b"],
+                          ["2", "[32,32]", '"a"'], ["3", "[32,32]", "b"]])
+        self.assertEqual(os.listdir(self.tmp), ["tiny.json"], "sweep without --out wrote files")
+
+    def test_bad_variant_names_the_variant_and_the_pointer(self):
+        out = os.path.join(self.tmp, "sweep")
+        proc = self.sweep("--vary", "/surface_tension=0,0.01", "--vary", "/time/frames=2,0",
+                          out=out)
+        self.assertEqual(proc.returncode, BAD_SCENE, proc.stderr)
+        self.assert_where(proc, "variant 1 (/surface_tension=0 /time/frames=0)", "/time/frames",
+                          ">= 1")
+        self.assertFalse(os.path.lexists(out), "a failing sweep created --out")
+        self.assertNotIn("index", proc.stdout)
+        # A variant whose region misses the domain fails as validate would.
+        proc = self.sweep("--vary", "/regions/0/shape/center=[0.3,0.5],[5,5]")
+        self.assertEqual(proc.returncode, BAD_SCENE, proc.stderr)
+        self.assert_where(proc, "variant 1 (/regions/0/shape/center=[5,5])", "/regions/0/shape",
+                          "outside the domain")
+        # The same through run --task-index.
+        scene = os.path.join(self.tmp, "tiny.json")
+        self.assert_run_fails([scene, "--vary", "/time/frames=2,0", "--task-index", "1"],
+                              BAD_SCENE, "variant 1 (/time/frames=0)", "/time/frames")
+        for args, where in [(["--vary", "time/frames=1"], "--vary time/frames=1"),
+                            (["--vary", "/time/frames=1,,2"], "--vary /time/frames=1,,2"),
+                            (["--vary", "/time/frames=[1,2"], "--vary /time/frames=[1,2"),
+                            (["--vary", "/a=1", "--vary", "/a=2"], "--vary /a")]:
+            with self.subTest(args=args):
+                proc = self.sweep(*args)
+                self.assertEqual(proc.returncode, BAD_SCENE, proc.stderr)
+                self.assert_where(proc, where)
+        proc = bubblesim("sweep", scene)
+        self.assertGreaterEqual(proc.returncode, 100, "sweep without --vary")
+
+    def test_task_index_out_of_range_or_missing(self):
+        scene = self.write("tiny.json", TINY)
+        vary = ["--vary", "/time/frames=1,2"]
+        self.assert_run_fails([scene, *vary, "--task-index", "2"], USAGE, "--task-index 2",
+                              "out of range", "0-1")
+        self.assert_run_fails([scene, *vary, "--task-index", "-1"], USAGE, "--task-index -1",
+                              "0-1")
+        self.assert_run_fails([scene, *vary, "--task-index", "one"], USAGE, "--task-index one")
+        self.assert_run_fails([scene, *vary], USAGE, "--vary", "--task-index",
+                              "SLURM_ARRAY_TASK_ID")
+        self.assert_run_fails([scene, *vary], USAGE, "SLURM_ARRAY_TASK_ID=5", "out of range",
+                              env={"SLURM_ARRAY_TASK_ID": "5"})
+        self.assert_run_fails([scene, *vary], USAGE, "SLURM_ARRAY_TASK_ID=x",
+                              env={"SLURM_ARRAY_TASK_ID": "x"})
+        self.assert_run_fails([scene, "--task-index", "0"], USAGE, "--task-index 0", "--vary")
+
+    def test_slurm_array_task_id_picks_the_variant(self):
+        scene = self.write("tiny.json", TINY)
+        out = os.path.join(self.tmp, "runs")
+        vary = ["--vary", "/time/frames=1,2", "--vary", "/output/prefix=p,q"]
+        proc = bubblesim("run", scene, *vary, "--out", out, env={"SLURM_ARRAY_TASK_ID": "2"})
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertIn("variant 2 of 4: /time/frames=2 /output/prefix=p", proc.stdout)
+        self.assertEqual(os.listdir(out), ["variant_2"])
+        folder = os.path.join(out, "variant_2")
+        self.assertEqual(sorted(n for n in os.listdir(folder) if n.endswith(".vdb")),
+                         ["p.0001.vdb", "p.0002.vdb"])
+        report = self.read_json(folder, "report.json")
+        self.assertEqual(report["scene"]["variant"]["index"], 2)
+        self.assertEqual(report["scene"]["variant"]["count"], 4)
+        self.assertEqual(report["scene"]["variant"]["values"],
+                         {"/time/frames": 2, "/output/prefix": "p"})
+        # --task-index wins over the variable.
+        proc = bubblesim("run", scene, *vary, "--out", out, "--task-index", "1",
+                         env={"SLURM_ARRAY_TASK_ID": "2"})
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertEqual(sorted(os.listdir(out)), ["variant_1", "variant_2"])
+        # Without --vary the variable is ignored.
+        proc = bubblesim("run", scene, "--out", os.path.join(self.tmp, "plain"),
+                         env={"SLURM_ARRAY_TASK_ID": "2"})
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertTrue(os.path.exists(os.path.join(self.tmp, "plain", "report.json")))
+
+    def test_variant_seeds_differ_and_are_reproducible(self):
+        scene = self.write("tiny.json", tiny(seed=11))
+        vary = ["--vary", "/surface_tension=0,0.01,0.02"]
+        sweep_out = os.path.join(self.tmp, "sweep")
+        proc = bubblesim("sweep", scene, *vary, "--out", sweep_out)
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        manifest = self.read_json(sweep_out, "manifest.json")
+        self.assertEqual(manifest["base"]["seed"], 11)
+        seeds = [v["seed"] for v in manifest["variants"]]
+        self.assertEqual(len(set(seeds)), 3, seeds)
+        runs = {}
+        for name, index in (("a", 1), ("b", 1), ("c", 2)):
+            out = os.path.join(self.tmp, name)
+            proc = bubblesim("run", scene, *vary, "--task-index", str(index), "--out", out,
+                             "--frames", "2")
+            self.assertEqual(proc.returncode, OK, proc.stderr)
+            folder = os.path.join(out, "variant_%d" % index)
+            runs[name] = (self.read_json(folder, "scene.resolved.json"),
+                          self.read_json(folder, "report.json"))
+        resolved, report = runs["a"]
+        self.assertEqual(resolved["seed"], seeds[1])
+        self.assertEqual(report["scene"]["variant"]["seed"], seeds[1])
+        self.assertEqual(report["scene"]["hash"], manifest["variants"][1]["hash"])
+        self.assertIn("(seed %d)" % seeds[1], bubblesim(
+            "run", scene, *vary, "--task-index", "1", "--out", os.path.join(self.tmp, "d"),
+            "--frames", "1").stdout)
+        # The same variant again: the same resolved scene and the same results.
+        self.assertEqual(runs["b"][0], resolved)
+        volumes = lambda r: [[g["volume"] for g in f["regions"]] for f in r["frames"]]
+        self.assertEqual(volumes(runs["b"][1]), volumes(report))
+        self.assertEqual(runs["c"][0]["seed"], seeds[2])
+        # Reproducible on its own: the variant file runs to the same hash.
+        proc = bubblesim("run", os.path.join(sweep_out, "variant_1.json"), "--frames", "1",
+                         "--out", os.path.join(self.tmp, "alone"))
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        alone = self.read_json(self.tmp, "alone", "report.json")
+        self.assertEqual(alone["scene"]["hash"], report["scene"]["hash"])
+
+    def test_slurm_cpus_per_task_sets_the_thread_count(self):
+        scene = self.write("tiny.json", TINY)
+        for env, args, threads, source in [({"SLURM_CPUS_PER_TASK": "1"}, [], 1,
+                                             "SLURM_CPUS_PER_TASK"),
+                                            ({"SLURM_CPUS_PER_TASK": "1"}, ["--threads", "2"], 2,
+                                             "--threads")]:
+            with self.subTest(args=args):
+                out = os.path.join(self.tmp, "t%d" % threads)
+                proc = bubblesim("run", scene, "--out", out, "--frames", "1", *args, env=env)
+                self.assertEqual(proc.returncode, OK, proc.stderr)
+                report = self.read_json(out, "report.json")
+                self.assertEqual(report["machine"]["threads"], threads)
+                self.assertEqual(report["machine"]["threads_source"], source)
+                expected = "%d threads" % threads
+                if source == "SLURM_CPUS_PER_TASK":
+                    expected += " (SLURM_CPUS_PER_TASK)"
+                self.assertIn(expected, proc.stdout.splitlines()[0])
+        for bad in ("abc", "0", "-2", "2x"):
+            with self.subTest(value=bad):
+                self.assert_run_fails([scene], USAGE, "SLURM_CPUS_PER_TASK=" + bad,
+                                      "--threads", env={"SLURM_CPUS_PER_TASK": bad})
+
+    def test_output_size_estimated_and_reported(self):
+        scene = self.write("tiny.json", tiny(**{"output/grids": {"regions": True}}))
+        proc = bubblesim("validate", scene)
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        line = next(l for l in proc.stdout.splitlines() if l.startswith("output size:"))
+        estimate = int(line.split("about ")[1].split(" bytes")[0])
+        self.assertGreater(estimate, 0)
+        out = os.path.join(self.tmp, "out")
+        proc = bubblesim("run", scene, "--out", out, "--frames", "2-3")
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        report = self.read_json(out, "report.json")
+        self.assertIsNone(report["frames"][0]["bytes"])
+        sizes = []
+        for row in report["frames"][1:]:
+            self.assertEqual(row["bytes"], os.path.getsize(row["file"]))
+            sizes.append(row["bytes"])
+        output = report["output"]
+        self.assertEqual(output["estimated_bytes_per_frame"], estimate)
+        self.assertEqual(output["files"], 2)
+        self.assertEqual(output["bytes_written"], sum(sizes))
+        self.assertEqual(output["bytes_per_frame"], round(sum(sizes) / 2))
+        # An estimate, not a measurement: the right order of magnitude, usually above.
+        self.assertLess(sizes[0], 2 * estimate)
+        self.assertGreater(sizes[0], estimate / 10)
+
+    def test_max_memory_caps_the_estimate(self):
+        scene = self.write("tiny.json", TINY)
+        proc = bubblesim("validate", scene, "--max-memory", "1K")
+        self.assertEqual(proc.returncode, BAD_SCENE, proc.stderr)
+        self.assert_where(proc, "/domain/resolution", "--max-memory", "1.00 KiB", "needs about")
+        self.assert_run_fails([scene, "--max-memory", "1K"], BAD_SCENE, "/domain/resolution",
+                              "--max-memory")
+        proc = bubblesim("validate", scene, "--max-memory", "8G")
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertIn("--max-memory 8.00 GiB", proc.stdout)
+        proc = self.sweep("--vary", "/domain/resolution=16,2048", "--max-memory", "64M")
+        self.assertEqual(proc.returncode, BAD_SCENE, proc.stderr)
+        self.assert_where(proc, "variant 1 (/domain/resolution=2048)", "/domain/resolution",
+                          "--max-memory")
+        for bad in ("lots", "8X", "-1G", "0"):
+            with self.subTest(value=bad):
+                proc = bubblesim("validate", scene, "--max-memory", bad)
+                self.assertEqual(proc.returncode, USAGE, proc.stderr)
+                self.assert_where(proc, "--max-memory " + bad)
+                self.assert_run_fails([scene, "--max-memory", bad], USAGE, "--max-memory " + bad)
+
+
 def main():
     global BINARY
     if len(sys.argv) < 2:
         print("usage: %s <path/to/bubblesim> [unittest args]" % sys.argv[0], file=sys.stderr)
         return 2
     BINARY = os.path.abspath(sys.argv.pop(1))
+    for name in SLURM_VARIABLES:
+        os.environ.pop(name, None)
     if not os.access(BINARY, os.X_OK):
         print("not an executable: %s" % BINARY, file=sys.stderr)
         return 2
