@@ -7,6 +7,8 @@ set_property(CACHE BUBBLESIM_CUDA PROPERTY STRINGS AUTO ON OFF)
 option(BUBBLESIM_TESTS "Build the test suite" ON)
 option(BUBBLESIM_BENCH "Build the benchmarks" OFF)
 option(BUBBLESIM_WERROR "Treat compiler warnings as errors" OFF)
+# A clang build of the scene library and its libFuzzer target only (tools/fuzz.sh configures it).
+option(BUBBLESIM_FUZZ "Build only the scene-parser fuzz target (clang, libFuzzer)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -41,22 +43,31 @@ if(NOT BUBBLESIM_CUDA STREQUAL "OFF")
 endif()
 message(STATUS "bubblesim: CUDA backend ${BUBBLESIM_HAVE_CUDA}")
 
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(TBB REQUIRED)
-list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
-find_package(OpenVDB REQUIRED)
+if(NOT BUBBLESIM_FUZZ)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(CLI11 REQUIRED)
+  find_package(TBB REQUIRED)
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+  find_package(OpenVDB REQUIRED)
+endif()
 
 # Warning flags shared by every target of ours.
 add_library(bubblesim_warnings INTERFACE)
 target_compile_options(bubblesim_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow=local>
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU>>:-Wshadow=local>
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:Clang>>:-Wshadow-uncaptured-local>
   $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${BUBBLESIM_WERROR}>>:-Werror>
   # GCC 12 reports false -Warray-bounds inside nlohmann::json's std::map when JSON_DIAGNOSTICS
   # is on (GCC bug 106199 family); the code it points at is the library's, not ours.
   $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU>>:-Wno-array-bounds>)
+
+if(BUBBLESIM_FUZZ)
+  add_subdirectory(tests/fuzz)  # adds core/ itself, instrumented
+  return()
+endif()
 
 add_subdirectory(core)
 add_subdirectory(cpu)

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libmuparser-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-jsonschema
+  clang libclang-rt-dev
 )
 
 missing=()
