@@ -13,6 +13,8 @@ namespace {
 using json = nlohmann::json;
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
+// Cells along one axis; more would overflow int (and no machine holds such a grid).
+constexpr double kMaxCellsPerAxis = 1e9;
 
 Point toPoint(const std::vector<double>& v) {
   Point p{0.0, 0.0, 0.0};
@@ -115,6 +117,9 @@ void parseDomain(JsonObject o, int d, DomainSpec& domain) {
     const double dx = size[0] / nx;
     for (int a = 0; a < d; ++a) {
       const double n = size[a] / dx;
+      if (n > kMaxCellsPerAxis)  // before the cast below: out-of-range double -> int is UB
+        throw SceneError(o.pointerOf("resolution"),
+                         std::string("gives more than 1e9 cells along ") + kAxisNames[a]);
       if (std::abs(n - std::round(n)) > 1e-6 * n)
         throw SceneError(o.pointerOf("resolution"),
                          "size along " + std::string(kAxisNames[a]) + " (" +
@@ -128,6 +133,8 @@ void parseDomain(JsonObject o, int d, DomainSpec& domain) {
     for (int a = 0; a < d; ++a) {
       const std::string p = o.pointerOf("resolution") + "/" + std::to_string(a);
       if (given[a] != std::floor(given[a])) throw SceneError(p, "must be an integer");
+      if (std::abs(given[a]) > kMaxCellsPerAxis)  // found by tools/fuzz.sh (UBSan)
+        throw SceneError(p, "is out of range: at most 1e9 cells per axis");
       cells[static_cast<std::size_t>(a)] = requireAtLeast(static_cast<int>(given[a]), 1, p);
     }
   }

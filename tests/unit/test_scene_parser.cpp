@@ -184,4 +184,18 @@ TEST(TestSceneParser, SchemaKeyIsAllowedAndDropped) {
   EXPECT_FALSE(s.resolved.contains("$schema"));
 }
 
+// Regression (tools/fuzz.sh, docs/reliability.md): a resolution of 4.97e50 was cast to int
+// (undefined behaviour, caught by UBSan); so was the cell count one resolution number implies.
+TEST(TestSceneParser, HugeResolutionsAreRangeErrors) {
+  json doc = bubbleScene2D();
+  doc["domain"]["resolution"] = {4.97778e50, 32};
+  EXPECT_EQ(errorPointer(doc), "/domain/resolution/0");
+  doc["domain"]["resolution"] = {32, -1e300};
+  EXPECT_EQ(errorPointer(doc), "/domain/resolution/1");
+  doc["domain"]["resolution"] = 1;
+  doc["domain"]["size"] = {1e-300, 1e300};
+  EXPECT_EQ(errorPointer(doc), "/domain/resolution");
+  EXPECT_NE(errorText(doc).find("more than 1e9 cells along y"), std::string::npos);
+}
+
 }  // namespace bubblesim
