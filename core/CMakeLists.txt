@@ -4,6 +4,15 @@ file(READ ${PROJECT_SOURCE_DIR}/configs/default.json BUBBLESIM_DEFAULT_SCENE)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/default.json)
 configure_file(scene/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
+# muparser (Debian libmuparser-dev) evaluates the scene's velocity expressions; only
+# scene/velocity_expression.cpp includes it.
+find_path(MUPARSER_INCLUDE_DIR muParser.h REQUIRED)
+find_library(MUPARSER_LIBRARY muparser REQUIRED)
+add_library(bubblesim_muparser INTERFACE IMPORTED GLOBAL)
+set_target_properties(bubblesim_muparser PROPERTIES
+  INTERFACE_INCLUDE_DIRECTORIES ${MUPARSER_INCLUDE_DIR}
+  INTERFACE_LINK_LIBRARIES ${MUPARSER_LIBRARY})
+
 # The scene format on its own, without Eigen, OpenMP or OpenVDB: all the fuzz build
 # (BUBBLESIM_FUZZ, tools/fuzz.sh) compiles.
 add_library(bubblesim_scene STATIC
@@ -12,12 +21,13 @@ add_library(bubblesim_scene STATIC
   scene/scene_parser.cpp
   scene/scene_source.cpp
   scene/sweep.cpp
+  scene/velocity_expression.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 target_include_directories(bubblesim_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bubblesim_scene PUBLIC JSON_DIAGNOSTICS=1)
 target_link_libraries(bubblesim_scene
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE bubblesim_warnings)
+  PRIVATE bubblesim_muparser bubblesim_warnings)
 if(BUBBLESIM_FUZZ)
   return()
 endif()

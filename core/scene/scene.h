@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,19 @@ struct OutputSpec {
   bool particles = false;
 };
 
+// A velocity field u(x, y, z, t) given as muparser expressions (core/scene/velocity_expression.h).
+struct VelocityFieldSpec {
+  std::array<std::string, 3> expressions{"0", "0", "0"};  // u_x, u_y, u_z; "0" when not given
+  std::array<std::string, 3> pointers;                    // JSON pointer of each expression
+};
+
+struct VelocitySpec {
+  // Kinematic scene: u_G is set from this every substep; the flow is not solved.
+  std::optional<VelocityFieldSpec> prescribed;
+  // Dynamic scene: u_G at t = 0, then the flow evolves.
+  std::optional<VelocityFieldSpec> initial;
+};
+
 struct MethodSpec {
   TrackerKind tracker = TrackerKind::kLevelSet;
   AdvectionKind advection = AdvectionKind::kMacCormack;
@@ -91,6 +105,7 @@ struct Scene {
   std::vector<RegionSpec> regions;
   // boundary[axis][0] is the low side (x-), boundary[axis][1] the high side (x+).
   std::array<std::array<BoundaryKind, 2>, 3> boundary{};
+  VelocitySpec velocity;
   OutputSpec output;
   MethodSpec method;
   std::uint64_t seed = 1;

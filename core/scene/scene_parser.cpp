@@ -6,6 +6,7 @@
 
 #include "core/scene/json_object.h"
 #include "core/scene/scene_error.h"
+#include "core/scene/velocity_expression.h"
 
 namespace bubblesim {
 namespace {
@@ -252,6 +253,41 @@ void parseMethod(JsonObject o, MethodSpec& m) {
   o.rejectUnknownKeys();
 }
 
+// One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
+// domain centre.
+VelocityFieldSpec parseVelocityField(JsonObject o, const Scene& scene) {
+  const int d = scene.dimension;
+  VelocityFieldSpec field;
+  for (int a = 0; a < 3; ++a) {
+    const std::string key = kAxisNames[a];
+    field.pointers[a] = o.pointerOf(key);
+    if (a >= d) {
+      if (o.has(key))
+        throw SceneError(o.pointerOf(key), "a 2D scene has no z velocity; remove the key");
+      continue;
+    }
+    field.expressions[a] = o.string(key, "0");
+  }
+  o.rejectUnknownKeys();
+  Point centre{};
+  for (int a = 0; a < d; ++a) centre[a] = scene.domain.origin[a] + 0.5 * scene.domain.size[a];
+  checkVelocityField(field, d, centre);
+  return field;
+}
+
+void parseVelocity(JsonObject o, Scene& scene) {
+  if (o.has("prescribed") && o.has("initial"))
+    throw SceneError(o.pointerOf("initial"),
+                     "give either \"prescribed\" (a kinematic scene: the flow is not solved) or "
+                     "\"initial\" (the velocity at t = 0 of a simulated flow), not both");
+  if (o.has("prescribed"))
+    scene.velocity.prescribed = parseVelocityField(o.object("prescribed"), scene);
+  if (o.has("initial")) scene.velocity.initial = parseVelocityField(o.object("initial"), scene);
+  o.allow("prescribed");
+  o.allow("initial");
+  o.rejectUnknownKeys();
+}
+
 }  // namespace
 
 Scene parseScene(json document, const std::string& name) {
@@ -303,6 +339,9 @@ Scene parseScene(json document, const std::string& name) {
     scene.regions.push_back(std::move(region));
   }
 
+  // Optional and without defaults: a scene without it resolves (and hashes) as before.
+  if (root.has("velocity")) parseVelocity(root.object("velocity"), scene);
+  root.allow("velocity");
   parseBoundary(root.optionalObject("boundary"), d, scene);
   parseOutput(root.optionalObject("output"), scene.output);
   parseMethod(root.optionalObject("method"), scene.method);

@@ -157,6 +157,18 @@ BAD_DOCUMENTS = [
     ("emitters", edit(base_2d, ("/emitters", [])), "/emitters: not supported yet"),
     ("events", edit(base_2d, ("/events", [])), "/events: not supported yet"),
     ("schema_key_nested", edit(base_2d, ("/time", {"$schema": "x"})), "/time/$schema: unknown key"),
+    ("velocity_both", edit(base_2d, ("/velocity", {"prescribed": {"x": "1"}, "initial": {"x": "1"}})),
+     "/velocity/initial: give either"),
+    ("velocity_z_in_2d", edit(base_2d, ("/velocity", {"prescribed": {"z": "1"}})),
+     "/velocity/prescribed/z: a 2D scene has no z velocity"),
+    ("velocity_number", edit(base_2d, ("/velocity", {"initial": {"x": 1}})),
+     "/velocity/initial/x: must be a string"),
+    ("velocity_empty_expression", edit(base_2d, ("/velocity", {"prescribed": {"y": ""}})),
+     "/velocity/prescribed/y"),
+    ("velocity_unknown_component", edit(base_3d, ("/velocity", {"prescribed": {"w": "1"}})),
+     "/velocity/prescribed/w: unknown key"),
+    ("velocity_unknown_key", edit(base_2d, ("/velocity", {"prescibed": {"x": "1"}})),
+     "/velocity/prescibed: unknown key"),
 ]
 
 # (name, document): edge cases both must accept, so the schema is never stricter than the parser.
@@ -186,6 +198,10 @@ GOOD_DOCUMENTS = [
         "type": "union", "shapes": [{"type": "box", "min": [0.2, 0.2], "max": [0.4, 0.6]}]}))),
     ("halfspace_unnormalised", edit(base_2d, ("/regions/0/shape", {
         "type": "halfspace", "point": [0.5, 0.5], "normal": [0, -3]}))),
+    ("velocity_prescribed_2d", edit(base_2d, ("/velocity", {"prescribed": {
+        "x": "-sin(pi*x)^2 * sin(2*pi*y) * cos(pi*t/8)", "y": "sin(_pi*y)^2 * sin(2*_pi*x)"}}))),
+    ("velocity_initial_3d", edit(base_3d, ("/velocity", {"initial": {"z": "x > 0.5 ? 1 : -_e"}}))),
+    ("velocity_empty", edit(base_2d, ("/velocity", {}))),
     ("nested_difference_3d", edit(base_3d, ("/regions/0/shape/shapes/0", {
         "type": "union", "shapes": [
             {"type": "halfspace", "point": [0, 1, 0], "normal": [0, 1, 0]},
