@@ -3,6 +3,7 @@ add_library(bubblesim_cpu STATIC
   flow/poisson_mgpcg.cpp
   flow/advection.cpp
   flow/projection.cpp
+  flow/prescribed_velocity.cpp
   flow/velocity_advection.cpp
   flow/viscosity.cpp
   tracking/levelset_advection.cpp

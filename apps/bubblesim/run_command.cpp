@@ -25,6 +25,7 @@
 #include "core/sim/memory_estimate.h"
 #include "core/sim/simulation.h"
 #include "core/sim/stage_plan.h"
+#include "cpu/flow/prescribed_velocity.h"
 
 namespace bubblesim {
 namespace {
@@ -102,6 +103,7 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
   state.grid = grid;
   state.interfaces = buildInitialInterfaces<D>(scene, grid);  // last scene check (overlaps)
   state.velocity = MacField<D>(grid);
+  if (scene.velocity.initial) cpu::fillVelocity(*scene.velocity.initial, 0.0, state.velocity);
   state.interface_curvature = MacField<D>(grid);
   const FrameSizeEstimate frame_size = estimateFrameSize(state.interfaces, scene.output, grid);
 

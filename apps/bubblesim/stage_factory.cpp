@@ -5,6 +5,7 @@
 #include "core/sim/stage_plan.h"
 #include "cpu/flow/advection.h"
 #include "cpu/flow/poisson_mgpcg.h"
+#include "cpu/flow/prescribed_velocity.h"
 #include "cpu/flow/projection.h"
 #include "cpu/flow/velocity_advection.h"
 #include "cpu/flow/viscosity.h"
@@ -26,7 +27,10 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
                                      : AdvectionScheme::kSemiLagrangian;
   for (const PlannedStage& planned : planStages(scene)) {
     const std::string& name = planned.name;
-    if (name == "advect_interfaces") {
+    if (name == "prescribed_velocity") {
+      sim.addStage(std::make_unique<cpu::PrescribedVelocity<D>>(
+          *scene.velocity.prescribed, scene.time.cfl, 1.0 / scene.time.fps));
+    } else if (name == "advect_interfaces") {
       sim.addStage(std::make_unique<cpu::LevelSetAdvection<D>>(scheme));
     } else if (name == "redistance") {
       sim.addStage(std::make_unique<cpu::LevelSetRedistance<D>>());

@@ -13,10 +13,16 @@ std::vector<PlannedStage> planStages(const Scene& scene) {
   const bool gravity = std::any_of(scene.gravity.begin(), scene.gravity.begin() + d,
                                    [](double g) { return g != 0; });
   const bool tension = scene.surface_tension > 0 && interfaces;
-  const bool flow = gravity || tension;
+  // A kinematic scene moves by its prescribed velocity alone: no flow is solved.
+  const bool prescribed = scene.velocity.prescribed.has_value();
+  const bool initial = scene.velocity.initial.has_value();
+  const bool solve = !prescribed && (gravity || tension || initial);
+  const bool flow = prescribed || solve;
   const bool viscous = std::any_of(scene.phases.begin(), scene.phases.end(),
                                    [](const Phase& p) { return p.viscosity > 0; });
   const bool levelset = scene.method.tracker == TrackerKind::kLevelSet;
+  if (prescribed)
+    plan.push_back({"prescribed_velocity", "u_G from /velocity/prescribed at t + dt/2", true});
   if (interfaces && flow) {
     if (levelset) {
       plan.push_back({"advect_interfaces", "the interfaces move (levelset tracker)", true});
@@ -27,16 +33,18 @@ std::vector<PlannedStage> planStages(const Scene& scene) {
       plan.push_back({"grid_to_particle", "corrects and reseeds the particles", false});
     }
   }
-  if (tension && flow && levelset)
+  if (tension && solve && levelset)
     plan.push_back({"interface_curvature", "surface_tension > 0 with interfaces", true});
-  if (flow) {
+  if (solve) {
     plan.push_back({"advect_velocity",
                     std::string(toString(scene.method.advection)) + " advection of u_G", true});
     if (viscous) plan.push_back({"viscosity", "a phase has viscosity > 0 (implicit)", true});
-    plan.push_back(
-        {"projection",
-         gravity ? (tension ? "gravity and surface tension" : "gravity") : "surface tension",
-         true});
+    std::string drivers;
+    for (const auto& [on, what] :
+         {std::pair{gravity, "gravity"}, std::pair{tension, "surface tension"},
+          std::pair{initial, "/velocity/initial"}})
+      if (on) drivers += (drivers.empty() ? "" : " and ") + std::string(what);
+    plan.push_back({"projection", drivers, true});
   }
   return plan;
 }

@@ -291,6 +291,23 @@ class BadScenes(CliTestCase):
         self.assert_scene_fails(tiny(**{"regions/0/shape/center": [5.0, 5.0]}),
                                 "/regions/0/shape", '"bub"', "outside the domain")
 
+    def test_bad_velocity_expression_names_the_pointer(self):
+        # muparser's message, after the pointer of the expression.
+        self.assert_scene_fails(tiny(velocity={"prescribed": {"x": "sin(2*pi*q)"}}),
+                                "/velocity/prescribed/x", '"q"', "Unexpected token")
+        self.assert_scene_fails(tiny(velocity={"prescribed": {"y": "cos(pi*y"}}),
+                                "/velocity/prescribed/y", '"cos(pi*y"')
+        # Not finite at the domain centre (0.5, 0.5) at t = 0.
+        self.assert_scene_fails(tiny(velocity={"initial": {"x": "1/(x-0.5)"}}),
+                                "/velocity/initial/x", "inf", "domain centre")
+        self.assert_scene_fails(tiny(velocity={"prescribed": {"x": "1", "z": "0"}}),
+                                "/velocity/prescribed/z", "2D")
+        self.assert_scene_fails(tiny(velocity={"prescribed": {"x": "1"}, "initial": {"y": "1"}}),
+                                "/velocity/initial", "not both")
+        # Through --set: a value that is not JSON is the expression string itself.
+        self.assert_scene_fails(tiny(), "/velocity/prescribed/x", "sin(",
+                                set_args=["/velocity/prescribed/x=sin("])
+
     def test_block_not_supported_yet(self):
         self.assert_scene_fails(tiny(events=[]), "/events", "not supported yet")
         self.assert_scene_fails(tiny(emitters=[]), "/emitters", "not supported yet")
@@ -469,6 +486,48 @@ class GoodPaths(CliTestCase):
         again = bubblesim("validate", os.path.join(out, "scene.resolved.json"))
         self.assertEqual(again.returncode, OK, again.stderr)
         self.assertIn(report["scene"]["hash"], again.stdout)
+
+    def run_report(self, scene, *extra):
+        out = os.path.join(self.tmp, "out_" + scene["name"])
+        proc = bubblesim("run", self.write(scene["name"] + ".json", scene), "--out", out,
+                         "--backend", "cpu", *extra)
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        with open(os.path.join(out, "report.json")) as f:
+            return proc, json.load(f)
+
+    def test_prescribed_velocity_runs_only_the_tracker(self):
+        scene = tiny(name="kinematic", velocity={"prescribed": {"x": "2 + 0*t", "y": "0"}},
+                     surface_tension=0.07)
+        proc = bubblesim("validate", self.write("kinematic.json", scene))
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertIn("prescribed_velocity", proc.stdout)
+        for solve in ("advect_velocity", "projection", "interface_curvature"):
+            self.assertNotIn(solve, proc.stdout)
+        proc, report = self.run_report(scene)
+        self.assertIn("stages: prescribed_velocity advect_interfaces redistance\n", proc.stdout)
+        x0 = TINY["regions"][0]["shape"]["center"][0]
+        for row in report["frames"]:
+            self.assertEqual(set(row["stages"]),
+                             {"prescribed_velocity", "advect_interfaces", "redistance"})
+            self.assertEqual(row["dt_limit"], "cfl")
+            self.assertEqual(row["substeps"], 2)  # dt <= dx / 2 = 1/32 s < 1/24 s
+            bub = next(r for r in row["regions"] if r["name"] == "bub")
+            # Carried along at 2 m/s: within a tenth of a cell (dx = 1/16).
+            self.assertAlmostEqual(bub["centroid"][0], x0 + 2 * row["time"], delta=0.1 / 16)
+        with open(os.path.join(self.tmp, "out_kinematic", "scene.resolved.json")) as f:
+            self.assertEqual(json.load(f)["velocity"]["prescribed"]["y"], "0")
+
+    def test_initial_velocity_starts_the_flow(self):
+        scene = tiny(name="spun", gravity=[0, 0],
+                     velocity={"initial": {"x": "-4*sin(pi*x)^2*sin(2*pi*y)",
+                                           "y": "4*sin(pi*y)^2*sin(2*pi*x)"}})
+        _, report = self.run_report(scene, "--frames", "1")
+        stages = set(report["frames"][0]["stages"])
+        self.assertIn("projection", stages)
+        self.assertIn("advect_velocity", stages)
+        self.assertNotIn("prescribed_velocity", stages)
+        # The flow moves from t = 0: max|u| = 4 binds the first substeps (dx / 4 < 1/24 s).
+        self.assertEqual(report["frames"][0]["dt_limit"], "cfl")
 
     def test_set_changes_frame_count(self):
         scene = self.write("tiny.json", TINY)

@@ -15,6 +15,12 @@ bool has(const std::vector<PlannedStage>& plan, const std::string& name) {
                      [&](const PlannedStage& s) { return s.name == name; });
 }
 
+std::vector<std::string> names(const std::vector<PlannedStage>& plan) {
+  std::vector<std::string> out;
+  for (const PlannedStage& s : plan) out.push_back(s.name);
+  return out;
+}
+
 }  // namespace
 
 TEST(TestStagePlan, OnlyWhatTheSceneRequires) {
@@ -62,6 +68,33 @@ TEST(TestStagePlan, UnavailableStagesNameTheKeyThatAsksForThem) {
   doc["phases"]["air"]["viscosity"] = 1e-5;
   EXPECT_NO_THROW(requireAvailableStages(parseScene(doc, "t")));
   EXPECT_NO_THROW(requireAvailableStages(parseScene(testing::bubbleScene2D(), "t")));
+}
+
+TEST(TestStagePlan, PrescribedVelocityReplacesTheSolve) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["velocity"] = {{"prescribed", {{"x", "1"}}}};
+  doc["surface_tension"] = 0.07;
+  doc["phases"]["water"]["viscosity"] = 1e-3;
+  // Gravity, surface tension and viscosity do not matter: nothing is solved, only tracked.
+  EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
+            (std::vector<std::string>{"prescribed_velocity", "advect_interfaces", "redistance"}));
+  doc["gravity"] = {0, 0};
+  doc["surface_tension"] = 0;
+  EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
+            (std::vector<std::string>{"prescribed_velocity", "advect_interfaces", "redistance"}));
+  doc["regions"] = nlohmann::json::array();  // nothing to track
+  EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
+            (std::vector<std::string>{"prescribed_velocity"}));
+}
+
+TEST(TestStagePlan, InitialVelocityIsMotion) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["gravity"] = {0, 0};
+  doc["velocity"] = {{"initial", {{"x", "y"}}}};
+  const auto plan = planStages(parseScene(doc, "t"));
+  EXPECT_EQ(names(plan), (std::vector<std::string>{"advect_interfaces", "redistance",
+                                                   "advect_velocity", "projection"}));
+  EXPECT_EQ(plan.back().reason, "/velocity/initial");
 }
 
 TEST(TestStagePlan, AmbientAloneNeedsNothing) {
