@@ -38,6 +38,7 @@ add_library(bubblesim_core STATIC
   regions/interface_state.cpp
   regions/initial_interfaces.cpp
   regions/region_statistics.cpp
+  particles/neighbour_grid.cpp
   sim/simulation.cpp
   sim/stage_plan.cpp
   sim/time_step_limits.cpp

@@ -10,6 +10,12 @@ add_library(bubblesim_cpu STATIC
   tracking/redistance.cpp
   tracking/overlap_projection.cpp
   tracking/levelset_curvature.cpp
-  tracking/levelset_stages.cpp)
+  tracking/levelset_stages.cpp
+  tracking/mls_surface.cpp
+  tracking/particle_seeding.cpp
+  tracking/particle_advection.cpp
+  tracking/particle_to_grid.cpp
+  tracking/grid_to_particle.cpp
+  tracking/mls_curvature.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

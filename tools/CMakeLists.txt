@@ -7,3 +7,8 @@ if(BUBBLESIM_HAVE_CUDA)
     set_target_properties(bench_${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   endforeach()
 endif()
+
+# The MLSLS particle stages (CPU, OpenMP).
+add_executable(bench_mlsls bench_mlsls.cpp)
+target_link_libraries(bench_mlsls PRIVATE bubblesim_cpu bubblesim_core bubblesim_warnings)
+set_target_properties(bench_mlsls PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

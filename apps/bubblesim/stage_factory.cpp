@@ -10,6 +10,7 @@
 #include "cpu/flow/velocity_advection.h"
 #include "cpu/flow/viscosity.h"
 #include "cpu/tracking/levelset_tracker.h"
+#include "cpu/tracking/mlsls_tracker.h"
 
 #ifdef BUBBLESIM_HAVE_CUDA
 #include "cuda/advection.h"
@@ -25,15 +26,25 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
   const AdvectionScheme scheme = scene.method.advection == AdvectionKind::kMacCormack
                                      ? AdvectionScheme::kMacCormack
                                      : AdvectionScheme::kSemiLagrangian;
+  const bool mlsls = scene.method.tracker == TrackerKind::kMlsls;
+  const cpu::MlslsSettings mls = cpu::MlslsSettings::fromScene(scene);
   for (const PlannedStage& planned : planStages(scene)) {
     const std::string& name = planned.name;
     if (name == "prescribed_velocity") {
       sim.addStage(std::make_unique<cpu::PrescribedVelocity<D>>(
           *scene.velocity.prescribed, scene.time.cfl, 1.0 / scene.time.fps));
+    } else if (name == "advect_interfaces" && mlsls) {
+      sim.addStage(std::make_unique<cpu::ParticleAdvection<D>>(mls));
     } else if (name == "advect_interfaces") {
       sim.addStage(std::make_unique<cpu::LevelSetAdvection<D>>(scheme));
+    } else if (name == "particle_to_grid") {
+      sim.addStage(std::make_unique<cpu::ParticleToGrid<D>>(mls));
+    } else if (name == "grid_to_particle") {
+      sim.addStage(std::make_unique<cpu::GridToParticle<D>>(mls));
     } else if (name == "redistance") {
       sim.addStage(std::make_unique<cpu::LevelSetRedistance<D>>());
+    } else if (name == "interface_curvature" && mlsls) {
+      sim.addStage(std::make_unique<cpu::MlsCurvature<D>>(mls));
     } else if (name == "interface_curvature") {
       sim.addStage(std::make_unique<cpu::LevelSetCurvature<D>>());
     } else if (name == "advect_velocity") {

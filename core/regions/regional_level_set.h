@@ -34,6 +34,8 @@ class RegionalLevelSet {
   float value(const Index<D>& c) const { return inBox(c) ? values_[local(c)] : band_; }
   void set(const Index<D>& c, float v) { values_[local(c)] = std::clamp(v, -band_, band_); }
 
+  // Position of cell c (inside the box) in the stored values.
+  std::size_t storedIndex(const Index<D>& c) const { return local(c); }
   // The cell of the n-th stored value.
   Index<D> cellAt(std::size_t n) const {
     Index<D> c;

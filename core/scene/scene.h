@@ -91,6 +91,10 @@ struct MethodSpec {
   int pressure_max_iterations = 500;
   double band_cells = 4.0;     // narrow band r_N in cells (METHOD.md §2)
   bool volume_control = true;  // Kim et al. 2007 divergence source per region
+  // MLSLS tracker (METHOD.md §3–4): n_seed, r_MLS and r_RM (cells).
+  int particles_per_cell = 0;  // 0 before parsing; the parser sets 8 (2D) or 16 (3D)
+  double mls_radius = 2.0;
+  double removal_radius = 0.0625;  // the parser's default: half the seeding spacing
 };
 
 struct Scene {

@@ -230,7 +230,7 @@ void parseOutput(JsonObject o, OutputSpec& out) {
   o.rejectUnknownKeys();
 }
 
-void parseMethod(JsonObject o, MethodSpec& m) {
+void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   // "levelset" is the default until the MLSLS tracker lands; then it becomes "mlsls".
   m.tracker = o.choice("tracker", {"mlsls", "levelset"}, "levelset") == "mlsls"
                   ? TrackerKind::kMlsls
@@ -243,6 +243,20 @@ void parseMethod(JsonObject o, MethodSpec& m) {
   if (m.band_cells < 3.0 || m.band_cells > 8.0)
     throw SceneError(o.pointerOf("narrow_band"), "must be within [3, 8] cells (paper: 4)");
   m.volume_control = o.boolean("volume_control", true);
+  JsonObject mls = o.optionalObject("mlsls");
+  m.particles_per_cell = requireAtLeast(mls.integer("particles_per_cell", dimension == 2 ? 8 : 16),
+                                        2, mls.pointerOf("particles_per_cell"));
+  m.mls_radius = mls.number("mls_radius", 2.0);
+  if (!(m.mls_radius >= 1.0 && m.mls_radius <= 4.0))
+    throw SceneError(mls.pointerOf("mls_radius"), "must be within [1, 4] cells (paper: 2)");
+  // Not given by the paper: half the mean spacing of n_seed particles per cell (0.0625 in 2D,
+  // 0.125 in 3D), so removal thins clusters without undoing the seeding density.
+  const double spacing = 1.0 / std::pow(m.particles_per_cell, 1.0 / (dimension - 1));
+  m.removal_radius = mls.number("removal_radius", 0.5 * spacing);
+  if (!(m.removal_radius > 0.0 && m.removal_radius < 1.0))
+    throw SceneError(mls.pointerOf("removal_radius"),
+                     "must be within (0, 1) cells (default: half the seeding spacing)");
+  mls.rejectUnknownKeys();
   JsonObject p = o.optionalObject("pressure");
   m.pressure_tolerance = p.number("tolerance", 1e-6);
   if (!(m.pressure_tolerance > 0 && m.pressure_tolerance < 1))
@@ -344,7 +358,7 @@ Scene parseScene(json document, const std::string& name) {
   root.allow("velocity");
   parseBoundary(root.optionalObject("boundary"), d, scene);
   parseOutput(root.optionalObject("output"), scene.output);
-  parseMethod(root.optionalObject("method"), scene.method);
+  parseMethod(root.optionalObject("method"), scene.dimension, scene.method);
 
   root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
   root.rejectNotSupportedYet("emitters", "bubble emitters");

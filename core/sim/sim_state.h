@@ -1,8 +1,12 @@
-// \brief Everything that evolves during a run: interfaces (χ_G, φ_G, φ_i), the MAC velocity
-// u_G, the simulated time and the number of completed frames.
+// \brief Everything that evolves during a run: interfaces (χ_G, φ_G, φ_i), the MLSLS particles,
+// the MAC velocity u_G, the simulated time and the number of completed frames and substeps.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "core/grid/mac_field.h"
+#include "core/particles/particle_set.h"
 #include "core/regions/interface_state.h"
 
 namespace bubblesim {
@@ -15,8 +19,11 @@ struct SimState {
   // Per interface face (cells of different regions): curvature of the high-side region at x_θ,
   // averaged with minus the low side's (METHOD.md §5). 0 on other faces. Filled by the tracker.
   MacField<D> interface_curvature;
+  // MLSLS particles E_i, particles[id] for region id (empty with the levelset tracker).
+  std::vector<ParticleSet<D>> particles;
   double time = 0.0;
-  int frame = 0;  // completed frames; frame f ends at time f / fps
+  int frame = 0;             // completed frames; frame f ends at time f / fps
+  std::int64_t substep = 0;  // completed substeps since the start (keys reseeding draws)
 };
 
 }  // namespace bubblesim

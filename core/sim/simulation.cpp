@@ -90,6 +90,7 @@ FrameStats Simulation<D>::advanceFrame(const std::atomic<bool>* stop) {
     }
     state_.time = (remaining - dt <= 1e-12 * frame_dt) ? end : state_.time + dt;
     ++stats.substeps;
+    ++state_.substep;
   }
   state_.frame = stats.frame;
   stats.time = state_.time;

@@ -37,7 +37,10 @@ class Simulation {
  public:
   Simulation(const Scene& scene, SimState<D> state);
 
-  void addStage(std::unique_ptr<Stage<D>> stage) { stages_.push_back(std::move(stage)); }
+  void addStage(std::unique_ptr<Stage<D>> stage) {
+    stage->initialize(state_);
+    stages_.push_back(std::move(stage));
+  }
   std::vector<std::string> stageNames() const;
 
   // Advances to the end of the next frame; returns early (interrupted) when *stop becomes true.

@@ -23,6 +23,8 @@ class Stage {
   virtual ~Stage() = default;
   virtual std::string name() const = 0;
   virtual TimeStepLimit limit(const SimState<D>&) const { return {}; }
+  // Called once, when the stage joins a simulation (e.g. the MLSLS tracker seeds its particles).
+  virtual void initialize(SimState<D>&) {}
   virtual void run(SimState<D>& state, double dt) = 0;
   // Figures of the last run() for the report (e.g. solver iterations); the frame keeps the
   // largest value over its substeps.

@@ -28,13 +28,16 @@ std::vector<PlannedStage> planStages(const Scene& scene) {
       plan.push_back({"advect_interfaces", "the interfaces move (levelset tracker)", true});
       plan.push_back({"redistance", "keeps phi_i signed distances; rebuilds chi_G, phi_G", true});
     } else {
-      plan.push_back({"advect_interfaces", "the interfaces move (mlsls tracker)", false});
-      plan.push_back({"particle_to_grid", "rebuilds phi_i, chi_G and phi_G from particles", false});
-      plan.push_back({"grid_to_particle", "corrects and reseeds the particles", false});
+      plan.push_back({"advect_interfaces", "the interfaces move (mlsls particles)", true});
+      plan.push_back({"particle_to_grid", "rebuilds phi_i, chi_G and phi_G from particles", true});
+      plan.push_back({"grid_to_particle", "corrects and reseeds the particles", true});
     }
   }
-  if (tension && solve && levelset)
-    plan.push_back({"interface_curvature", "surface_tension > 0 with interfaces", true});
+  if (tension && solve)
+    plan.push_back({"interface_curvature",
+                    levelset ? "surface_tension > 0 with interfaces (level-set curvature)"
+                             : "surface_tension > 0 with interfaces (MLS curvature)",
+                    true});
   if (solve) {
     plan.push_back({"advect_velocity",
                     std::string(toString(scene.method.advection)) + " advection of u_G", true});

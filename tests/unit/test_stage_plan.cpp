@@ -55,15 +55,18 @@ TEST(TestStagePlan, OnlyWhatTheSceneRequires) {
   EXPECT_LT(at("viscosity"), at("projection"));
 }
 
-TEST(TestStagePlan, UnavailableStagesNameTheKeyThatAsksForThem) {
+TEST(TestStagePlan, MlslsTrackerPlansParticleStagesAndMlsCurvature) {
   nlohmann::json doc = testing::bubbleScene2D();
   doc["method"] = {{"tracker", "mlsls"}};
-  try {
-    requireAvailableStages(parseScene(doc, "t"));
-    FAIL() << "expected a SceneError";
-  } catch (const SceneError& e) {
-    EXPECT_EQ(e.where(), "/method/tracker");
-  }
+  doc["surface_tension"] = 0.07;
+  const Scene scene = parseScene(doc, "t");
+  EXPECT_NO_THROW(requireAvailableStages(scene));
+  std::vector<std::string> names;
+  for (const PlannedStage& s : planStages(scene)) names.push_back(s.name);
+  const std::vector<std::string> expected = {"advect_interfaces", "particle_to_grid",
+                                             "grid_to_particle",  "interface_curvature",
+                                             "advect_velocity",   "projection"};
+  EXPECT_EQ(names, expected);
   doc = testing::bubbleScene2D();
   doc["phases"]["air"]["viscosity"] = 1e-5;
   EXPECT_NO_THROW(requireAvailableStages(parseScene(doc, "t")));

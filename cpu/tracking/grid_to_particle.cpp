@@ -1,0 +1,179 @@
+// \brief Grid-to-particle correction (paper §4.2.3): each particle of E_i moves onto the zero
+// level of the corrected φ_i and takes its normal from ∇φ_i; an interface cell holding too few
+// particles gets n_seed new ones on the MLS surface; of two particles closer than r_RM the one
+// with the larger number density is removed.
+// Where the paper is silent or we depart from it (measured on the vortex in a box,
+// docs/validation.md):
+// - φ_i is sampled by Catmull-Rom interpolation (linear biases convex shapes inward by ~κΔx²/8
+//   per substep). Interpolation of either order is biased where φ_i's kink at a region's
+//   medial axis lies in the stencil — features thinner than ~3Δx — which inflates filaments;
+//   following only the overlap fix's correction instead avoided that for well-resolved shapes
+//   but let particles and grid drift apart at filament tips, so it is not used (nor is a
+//   projection onto each particle's own MLS fit: the same failure at the same moment).
+// - no redistancing before the projection: the particle-to-grid values already are distances.
+// - sparse cells: |φ_i| < Δx/2 at the centre and fewer than n_seed/2 particles within Δx of it
+//   (counting inside the cell flags every cell the interface only clips and redraws its
+//   particles every substep); new particles are projected onto the MLS fit of the nearest old
+//   particle and kept only inside the cell they were drawn for.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "cpu/tracking/level_set_sampling.h"
+#include "cpu/tracking/mls_surface.h"
+#include "cpu/tracking/mlsls_tracker.h"
+
+namespace bubblesim::cpu {
+namespace {
+
+// Replaces the seeds that the level set placed by their projection onto the MLS surface of the
+// nearest old particle, keeping those that land inside their cell.
+template <int D>
+void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins,
+                         const Grid<D>& grid, const MlslsSettings& settings, ParticleSet<D>& seeds,
+                         const std::vector<Index<D>>& seed_cells) {
+  const double dx = grid.dx();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(seeds.size());
+  std::vector<char> keep(seeds.size(), 1);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t s = 0; s < n; ++s) {
+    const std::size_t k = static_cast<std::size_t>(s);
+    const std::int64_t p = bins.closest(seeds.position[k], settings.mls_radius * dx);
+    if (p >= 0) {
+      const MlsFit<D> fit =
+          fitMls(old, bins, static_cast<std::size_t>(p), settings.mls_radius * dx, dx);
+      const MlsProjection<D> proj = projectOntoMls(fit, seeds.position[k]);
+      seeds.position[k] = proj.point;
+      seeds.normal[k] = proj.normal;
+    }
+    keep[k] = grid.cellContaining(seeds.position[k]) == seed_cells[k] ? 1 : 0;
+  }
+  seeds.keep(keep);
+}
+
+}  // namespace
+
+template <int D>
+CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
+                                  const MlslsSettings& settings, int region, std::uint64_t draw,
+                                  ParticleSet<D>& particles) {
+  CorrectionCounts counts;
+  const double dx = grid.dx();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
+  std::vector<char> keep(particles.size(), 1);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::ptrdiff_t p = 0; p < n; ++p) {
+    const std::size_t q = static_cast<std::size_t>(p);
+    // x ← x − φ_i(x)∇φ_i/|∇φ_i|, n ← ∇φ_i/|∇φ_i| (Newton steps on the cubic φ_i); a particle
+    // that cannot reach the zero level within half a cell lost its surface (merged, vanished).
+    const Vec<D> start = particles.position[q];
+    keep[q] = projectOntoLevelSet(phi, grid, particles.position[q], particles.normal[q]) &&
+                      (particles.position[q] - start).norm() < 0.5 * dx
+                  ? 1
+                  : 0;
+  }
+  const std::size_t before = particles.size();
+  particles.keep(keep);
+  counts.lost = before - particles.size();
+
+  // Reseeding: cells the interface crosses near their centre (|φ_i| < Δx/2) with fewer than
+  // n_seed/2 particles within Δx of the centre. (Counting inside the cell, as the paper does,
+  // flags every cell the interface only clips — most of them — and redraws their particles
+  // every substep; the disc of radius Δx holds ≥ 1.7 cells' worth of interface.)
+  std::vector<Index<D>> sparse;
+  const NeighbourGrid<D> old_bins(grid, particles.position);
+  std::vector<Index<D>> candidates;
+  phi.forEachCell([&](const Index<D>& c) {
+    if (std::abs(phi.value(c)) < 0.5 * dx) candidates.push_back(c);
+  });
+  std::vector<char> is_sparse(candidates.size(), 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(candidates.size()); ++k) {
+    int near = 0;
+    old_bins.forEachWithin(grid.cellCenter(candidates[static_cast<std::size_t>(k)]), dx,
+                           [&](std::uint32_t, double) { ++near; });
+    is_sparse[static_cast<std::size_t>(k)] = 2 * near < settings.particles_per_cell ? 1 : 0;
+  }
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    if (is_sparse[k]) sparse.push_back(candidates[k]);
+  if (!sparse.empty()) {
+    ParticleSet<D> seeds;
+    std::vector<Index<D>> seed_cells;
+    appendSeeds(phi, grid, settings, region, draw, sparse, seeds);
+    for (const Vec<D>& x : seeds.position) seed_cells.push_back(grid.cellContaining(x));
+    // appendSeeds keeps only seeds inside the cell they were drawn for; so must the MLS step.
+    projectSeedsOntoMls(particles, old_bins, grid, settings, seeds, seed_cells);
+    std::vector<char> reseeded(phi.storedCells(), 0);
+    for (const Index<D>& c : sparse) reseeded[phi.storedIndex(c)] = 1;
+    keep.assign(particles.size(), 1);
+    for (std::size_t p = 0; p < particles.size(); ++p) {
+      const Index<D> c = grid.cellContaining(particles.position[p]);
+      if (phi.inBox(c) && reseeded[phi.storedIndex(c)]) keep[p] = 0;
+    }
+    particles.keep(keep);
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      const Index<D> c = grid.cellContaining(seeds.position[k]);
+      if (phi.inBox(c) && reseeded[phi.storedIndex(c)])
+        particles.add(seeds.position[k], seeds.normal[k]);
+    }
+    counts.reseeded_cells = sparse.size();
+  }
+
+  // Removal, greedily from the sparsest: a kept particle deletes its neighbours within r_RM,
+  // so of two close particles the one with the larger number density goes, and the survivors
+  // are at least r_RM apart (a maximal independent set; serial, in a fixed order).
+  const NeighbourGrid<D> bins(grid, particles.position);
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(particles.size());
+  std::vector<std::uint32_t> density(particles.size(), 0);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::ptrdiff_t p = 0; p < m; ++p) {
+    std::uint32_t c = 0;
+    bins.forEachWithin(particles.position[static_cast<std::size_t>(p)], dx,
+                       [&](std::uint32_t, double) { ++c; });
+    density[static_cast<std::size_t>(p)] = c;
+  }
+  std::vector<std::uint32_t> order(particles.size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = static_cast<std::uint32_t>(p);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return density[a] < density[b]; });
+  keep.assign(particles.size(), 1);
+  const double r_rm = settings.removal_radius * dx;
+  for (std::uint32_t p : order) {
+    if (!keep[p]) continue;
+    bins.forEachWithin(particles.position[p], r_rm, [&](std::uint32_t q, double) {
+      if (q != p) keep[q] = 0;
+    });
+  }
+  const std::size_t crowded = particles.size();
+  particles.keep(keep);
+  counts.removed = crowded - particles.size();
+  return counts;
+}
+
+template <int D>
+void GridToParticle<D>::run(SimState<D>& state, double) {
+  InterfaceState<D>& in = state.interfaces;
+  CorrectionCounts total;
+  for (std::size_t id = 0; id < in.phi.size(); ++id) {
+    const CorrectionCounts c =
+        correctParticles(in.phi[id], state.grid, this->settings_, static_cast<int>(id),
+                         static_cast<std::uint64_t>(state.substep) + 1, state.particles[id]);
+    total.lost += c.lost;
+    total.reseeded_cells += c.reseeded_cells;
+    total.removed += c.removed;
+  }
+  this->diagnostics_ = {{"lost", static_cast<double>(total.lost)},
+                        {"reseeded_cells", static_cast<double>(total.reseeded_cells)},
+                        {"removed", static_cast<double>(total.removed)}};
+}
+
+template CorrectionCounts correctParticles<2>(const RegionalLevelSet<2>&, const Grid<2>&,
+                                              const MlslsSettings&, int, std::uint64_t,
+                                              ParticleSet<2>&);
+template CorrectionCounts correctParticles<3>(const RegionalLevelSet<3>&, const Grid<3>&,
+                                              const MlslsSettings&, int, std::uint64_t,
+                                              ParticleSet<3>&);
+template class GridToParticle<2>;
+template class GridToParticle<3>;
+
+}  // namespace bubblesim::cpu

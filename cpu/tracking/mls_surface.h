@@ -1,0 +1,56 @@
+// \brief The MLS surface of MLSLS appendix A: at a particle p, a local frame R = [e_1.., n_p]
+// and a height function h(ξ⊤) = β·b(ξ⊤) with the quadratic basis b = [1, ξ1, ξ1²] (2D) or
+// [1, ξ1, ξ2, ξ1², ξ1ξ2, ξ2²] (3D), fitted by weighted least squares (double precision,
+// column-pivoted QR) over the neighbours within r_MLS whose normals face the same way
+// (n_q·n_p > 0, appendix B "Local MLS Surface Fitting"). Projection of a point onto the fit by
+// Newton's method on |ξ⊤ − s|² + (ξ⊥ − h(s))² (appendix A.2) with the projected-point
+// adjustment of appendix B (eq. 3); curvature and normal from the fit.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/grid/grid.h"
+#include "core/particles/neighbour_grid.h"
+#include "core/particles/particle_set.h"
+
+namespace bubblesim::cpu {
+
+template <int D>
+struct MlsFit {
+  static constexpr int kBasis = D == 2 ? 3 : 6;
+  using Tangent = Eigen::Matrix<double, D - 1, 1>;
+
+  Vec<D> origin = Vec<D>::Zero();         // x_p
+  Eigen::Matrix<double, D, D> frame;      // columns: tangents, then n_p
+  Eigen::Matrix<double, kBasis, 1> beta;  // h in units of scale (ξ/scale)
+  double scale = 1.0;                     // Δx: coordinates are ξ / scale
+  int degree = -1;                        // 2 quadratic, 1 linear, 0 plane; -1 none
+  int neighbours = 0;                     // particles the fit used
+  std::vector<Tangent> hull;              // convex hull of the neighbours' ξ⊤/scale
+
+  bool valid() const { return degree >= 0; }
+};
+
+// Where a point projects onto the fit.
+template <int D>
+struct MlsProjection {
+  Vec<D> point;      // x_proj (world)
+  Vec<D> normal;     // unit normal of the fit at x_proj, oriented like n_p
+  double distance;   // signed: > 0 on the side n_p points to
+  double curvature;  // mean curvature (sum of principal curvatures) at x_proj, > 0 convex
+  bool clamped;      // the tangential adjustment (appendix B eq. 3) bound the solution
+};
+
+// Fits the MLS surface at particle p of `set` over the neighbours within `radius` (r_MLS).
+// Falls back to a linear fit, then to the tangent plane of n_p, when the neighbours cannot
+// determine a quadratic (too few, or rank-deficient).
+template <int D>
+MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, std::size_t p,
+                 double radius, double dx);
+
+// Closest point of the fit to x (Newton, ≤ 20 iterations, with the tangential clamp).
+template <int D>
+MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x);
+
+}  // namespace bubblesim::cpu

@@ -1,0 +1,120 @@
+// \brief The MLSLS tracker (`tracker: "mlsls"`, Wang et al. 2025 §4.2 and appendices A–B): one
+// MLS particle set E_i per region sampling ∂Ω_i; per substep the particles are advected with
+// u_G (SSP-RK3, normals by Dn/Dt = −(∇u)ᵀn), each φ_i is rebuilt in its narrow band from the
+// MLS fits of its particles (Algorithm 1: closest particle, local fit, Newton projection, projected
+// point adjustment), the Losasso overlap/vacuum fix gives χ_G and φ_G, and the particles are
+// corrected from the grid (project onto φ_i = 0, normals from ∇φ_i, reseed sparse interface
+// cells, remove crowded particles). The projection's curvature comes from the MLS fits of the two
+// regions at x_θ (METHOD.md §5).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/particles/neighbour_grid.h"
+#include "core/particles/particle_set.h"
+#include "core/scene/scene.h"
+#include "core/sim/stage.h"
+
+namespace bubblesim::cpu {
+
+struct MlslsSettings {
+  int particles_per_cell = 8;      // n_seed (8 in 2D, 16 in 3D)
+  double mls_radius = 2.0;         // r_MLS in cells
+  double removal_radius = 0.0625;  // r_RM in cells (not given by the paper; scene default:
+                                   // half the seeding spacing, 0.0625 in 2D, 0.125 in 3D)
+  std::uint64_t seed = 1;          // scene seed: reseeding positions are a function of it
+
+  static MlslsSettings fromScene(const Scene& scene);
+};
+
+// What every MLSLS stage carries: the tracker's settings and the figures of its last run().
+template <int D>
+class MlslsStage : public Stage<D> {
+ public:
+  explicit MlslsStage(MlslsSettings settings) : settings_(settings) {}
+  std::map<std::string, double> diagnostics() const override { return diagnostics_; }
+
+ protected:
+  MlslsSettings settings_;
+  std::map<std::string, double> diagnostics_;
+};
+
+// Stage "advect_interfaces": x ← x + Δt u_G(x) by SSP-RK3, n ← n − Δt (∇u)ᵀn, renormalised.
+// Seeds E_i on the initial interfaces when the stage is added.
+template <int D>
+class ParticleAdvection : public MlslsStage<D> {
+ public:
+  using MlslsStage<D>::MlslsStage;
+  std::string name() const override { return "advect_interfaces"; }
+  void initialize(SimState<D>& state) override;
+  void run(SimState<D>& state, double dt) override;
+};
+
+// Stage "particle_to_grid": appendix B for every region, then the overlap/vacuum fix, χ_G, φ_G.
+template <int D>
+class ParticleToGrid : public MlslsStage<D> {
+ public:
+  using MlslsStage<D>::MlslsStage;
+  std::string name() const override { return "particle_to_grid"; }
+  void run(SimState<D>& state, double dt) override;
+};
+
+// Stage "grid_to_particle": project E_i onto φ_i = 0, reseed, remove.
+template <int D>
+class GridToParticle : public MlslsStage<D> {
+ public:
+  using MlslsStage<D>::MlslsStage;
+  std::string name() const override { return "grid_to_particle"; }
+  void run(SimState<D>& state, double dt) override;
+};
+
+// Stage "interface_curvature": κ at each interface face from the MLS fits of both regions.
+template <int D>
+class MlsCurvature : public MlslsStage<D> {
+ public:
+  using MlslsStage<D>::MlslsStage;
+  std::string name() const override { return "interface_curvature"; }
+  void run(SimState<D>& state, double dt) override;
+};
+
+// The building blocks, exposed for tests and benchmarks.
+
+// n_seed particles in every cell with |φ_i| < Δx, projected onto φ_i = 0 (cells in order; the
+// positions depend only on the seed, the region, the cell and `draw`).
+template <int D>
+ParticleSet<D> seedParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
+                             const MlslsSettings& settings, int region, std::uint64_t draw);
+
+// Appends n_seed particles for each of `cells` (the reseeding of grid-to-particle).
+template <int D>
+void appendSeeds(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const MlslsSettings& settings,
+                 int region, std::uint64_t draw, const std::vector<Index<D>>& cells,
+                 ParticleSet<D>& out);
+
+// Moves x onto the zero level of φ (Catmull-Rom interpolation, Newton steps); false when it
+// does not get there (no interface within the band).
+template <int D>
+bool projectOntoLevelSet(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Vec<D>& x,
+                         Vec<D>& normal);
+
+// Appendix B: φ_i from E_i in the band r_CP around the particles (box: the particles' bounds
+// grown by r_CP; the whole grid for `whole_grid`), ±band elsewhere with the sign of `previous`
+// (φ_i before the substep). Returns the number of fits that fell back below quadratic.
+template <int D>
+std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& grid, float band,
+                                const MlslsSettings& settings, bool whole_grid,
+                                const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi);
+
+// Grid-to-particle for one region: projection onto φ_i = 0, reseeding, removal.
+struct CorrectionCounts {
+  std::size_t lost = 0, reseeded_cells = 0, removed = 0;
+};
+template <int D>
+CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
+                                  const MlslsSettings& settings, int region, std::uint64_t draw,
+                                  ParticleSet<D>& particles);
+
+}  // namespace bubblesim::cpu

@@ -1,0 +1,75 @@
+// \brief Advection of the MLSLS particles (paper §4.2.1): positions by SSP-RK3 (Shu–Osher) in
+// the MAC-interpolated u_G, normals by the predicted Dn/Dt = −(∇u)ᵀn with ∇u from central
+// differences of the interpolated velocity, renormalised. The scene's CFL ≤ 2 keeps the motion
+// per substep below r_N/2.
+#include <cmath>
+
+#include "core/flow/mac_interpolation.h"
+#include "core/flow/views_of.h"
+#include "cpu/tracking/mlsls_tracker.h"
+
+namespace bubblesim::cpu {
+namespace {
+
+template <int D>
+Vec<D> velocityAt(const ConstMacView& u, const Vec<D>& x) {
+  double world[3] = {0.0, 0.0, 0.0}, g[3], v[3];
+  for (int a = 0; a < D; ++a) world[a] = x[a];
+  gridCoordinate(u.shape, world, g);
+  sampleVelocityAt(u, g, v);
+  Vec<D> out;
+  for (int a = 0; a < D; ++a) out[a] = v[a];
+  return out;
+}
+
+}  // namespace
+
+MlslsSettings MlslsSettings::fromScene(const Scene& scene) {
+  MlslsSettings s;
+  s.particles_per_cell = scene.method.particles_per_cell > 0 ? scene.method.particles_per_cell
+                                                             : (scene.dimension == 2 ? 8 : 16);
+  s.mls_radius = scene.method.mls_radius;
+  s.removal_radius = scene.method.removal_radius;
+  s.seed = scene.seed;
+  return s;
+}
+
+template <int D>
+void ParticleAdvection<D>::initialize(SimState<D>& state) {
+  state.particles.resize(state.interfaces.phi.size());
+  for (std::size_t id = 0; id < state.interfaces.phi.size(); ++id)
+    state.particles[id] = seedParticles(state.interfaces.phi[id], state.grid, this->settings_,
+                                        static_cast<int>(id), 0);
+}
+
+template <int D>
+void ParticleAdvection<D>::run(SimState<D>& state, double dt) {
+  const ConstMacView u = constView(state.velocity);
+  const double h = 0.5 * state.grid.dx();
+  for (ParticleSet<D>& set : state.particles) {
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(set.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t p = 0; p < n; ++p) {
+      Vec<D>& x = set.position[static_cast<std::size_t>(p)];
+      Vec<D>& normal = set.normal[static_cast<std::size_t>(p)];
+      // (∇u)ᵀn at the start point: column b holds ∂u/∂x_b.
+      Vec<D> gradient_n;
+      for (int b = 0; b < D; ++b) {
+        Vec<D> offset = Vec<D>::Zero();
+        offset[b] = h;
+        gradient_n[b] =
+            (velocityAt<D>(u, x + offset) - velocityAt<D>(u, x - offset)).dot(normal) / (2 * h);
+      }
+      const Vec<D> x1 = x + dt * velocityAt<D>(u, x);
+      const Vec<D> x2 = 0.75 * x + 0.25 * (x1 + dt * velocityAt<D>(u, x1));
+      x = x / 3.0 + 2.0 / 3.0 * (x2 + dt * velocityAt<D>(u, x2));
+      const Vec<D> turned = normal - dt * gradient_n;
+      if (turned.squaredNorm() > 0) normal = turned.normalized();
+    }
+  }
+}
+
+template class ParticleAdvection<2>;
+template class ParticleAdvection<3>;
+
+}  // namespace bubblesim::cpu

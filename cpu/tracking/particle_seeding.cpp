@@ -1,0 +1,101 @@
+// \brief Sampling an interface with MLSLS particles (paper §4.2.3 "reseed"): n_seed random points
+// per interface cell (|φ_i| < Δx) moved onto φ_i = 0, kept when they stay in their cell. Draws are
+// a hash of (scene seed, region, cell, draw number), so a run reproduces exactly for any thread
+// count and after a restart.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "cpu/tracking/level_set_sampling.h"
+#include "cpu/tracking/mlsls_tracker.h"
+
+namespace bubblesim::cpu {
+namespace {
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double unitDraw(std::uint64_t& state) {
+  state = splitmix(state);
+  return static_cast<double>(state >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
+
+template <int D>
+bool projectOntoLevelSet(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Vec<D>& x,
+                         Vec<D>& normal) {
+  const double dx = grid.dx();
+  Vec<D> gradient;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const double v = sampleLevelSet(phi, grid, x, gradient);
+    const double g2 = gradient.squaredNorm();
+    if (!(g2 > 1e-6) || std::abs(v) >= 0.9 * phi.band()) return false;
+    Vec<D> step = v * gradient / g2;
+    const double length = step.norm();
+    if (length > dx) step *= dx / length;
+    x -= step;
+    if (length < 1e-7 * dx) break;
+  }
+  const double v = sampleLevelSet(phi, grid, x, gradient);
+  if (!(std::abs(v) < 1e-4 * dx) || !(gradient.squaredNorm() > 1e-6)) return false;
+  normal = gradient.normalized();
+  return true;
+}
+
+template <int D>
+void appendSeeds(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const MlslsSettings& settings,
+                 int region, std::uint64_t draw, const std::vector<Index<D>>& cells,
+                 ParticleSet<D>& out) {
+  const double dx = grid.dx();
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(cells.size());
+  std::vector<ParticleSet<D>> per_cell(cells.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t s = 0; s < count; ++s) {
+    const Index<D>& c = cells[static_cast<std::size_t>(s)];
+    std::uint64_t state =
+        splitmix(settings.seed ^ splitmix(static_cast<std::uint64_t>(region) ^
+                                          splitmix(grid.cellLinear(c) ^ splitmix(draw))));
+    const Vec<D> corner = grid.cellCenter(c) - Vec<D>::Constant(0.5 * dx);
+    for (int k = 0; k < settings.particles_per_cell; ++k) {
+      Vec<D> x;
+      for (int a = 0; a < D; ++a) x[a] = corner[a] + unitDraw(state) * dx;
+      Vec<D> n;
+      // Only points that land in the cell they were drawn for: Newton on an under-resolved φ
+      // may find a zero crossing cells away.
+      if (projectOntoLevelSet(phi, grid, x, n) && grid.cellContaining(x) == c)
+        per_cell[static_cast<std::size_t>(s)].add(x, n);
+    }
+  }
+  for (const ParticleSet<D>& cell : per_cell)
+    for (std::size_t k = 0; k < cell.size(); ++k) out.add(cell.position[k], cell.normal[k]);
+}
+
+template <int D>
+ParticleSet<D> seedParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
+                             const MlslsSettings& settings, int region, std::uint64_t draw) {
+  std::vector<Index<D>> cells;
+  phi.forEachCell([&](const Index<D>& c) {
+    if (std::abs(phi.value(c)) < grid.dx()) cells.push_back(c);
+  });
+  ParticleSet<D> set;
+  appendSeeds(phi, grid, settings, region, draw, cells, set);
+  return set;
+}
+
+template bool projectOntoLevelSet<2>(const RegionalLevelSet<2>&, const Grid<2>&, Vec<2>&, Vec<2>&);
+template bool projectOntoLevelSet<3>(const RegionalLevelSet<3>&, const Grid<3>&, Vec<3>&, Vec<3>&);
+template void appendSeeds<2>(const RegionalLevelSet<2>&, const Grid<2>&, const MlslsSettings&, int,
+                             std::uint64_t, const std::vector<Index<2>>&, ParticleSet<2>&);
+template void appendSeeds<3>(const RegionalLevelSet<3>&, const Grid<3>&, const MlslsSettings&, int,
+                             std::uint64_t, const std::vector<Index<3>>&, ParticleSet<3>&);
+template ParticleSet<2> seedParticles<2>(const RegionalLevelSet<2>&, const Grid<2>&,
+                                         const MlslsSettings&, int, std::uint64_t);
+template ParticleSet<3> seedParticles<3>(const RegionalLevelSet<3>&, const Grid<3>&,
+                                         const MlslsSettings&, int, std::uint64_t);
+
+}  // namespace bubblesim::cpu

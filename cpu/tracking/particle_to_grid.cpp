@@ -1,0 +1,251 @@
+// \brief Particle-to-grid propagation (MLSLS appendix B, Algorithm 1): for each cell within r_CP
+// of E_i, the closest particle p, the MLS fit at p, the Newton projection x_proj of the cell
+// centre, and φ_i = ±|x_c − x_proj| (or ±|x_c − x_p| when that is closer). Closest particles are
+// exact within two cells of a particle and carried outward layer by layer from the neighbours'
+// candidates beyond (the closest-point propagation of level-set reinitialisation); cells of the
+// box outside the band keep the side they were on.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "cpu/tracking/levelset_tracker.h"
+#include "cpu/tracking/mls_surface.h"
+#include "cpu/tracking/mlsls_tracker.h"
+
+namespace bubblesim::cpu {
+namespace {
+
+// Calls f(neighbour local index) for the up to 3^D - 1 neighbours of local cell c in box m.
+template <int D, typename F>
+void forEachNeighbour(const Index<D>& c, const Index<D>& m, const std::size_t stride[3], F&& f) {
+  Index<D> k = Index<D>::Constant(-1);
+  while (true) {
+    bool inside = !k.isZero();
+    std::size_t n = 0;
+    for (int a = 0; a < D && inside; ++a) {
+      const int v = c[a] + k[a];
+      inside = v >= 0 && v < m[a];
+      n += static_cast<std::size_t>(v) * stride[a];
+    }
+    if (inside) f(n);
+    int a = 0;
+    for (; a < D; ++a) {
+      if (++k[a] <= 1) break;
+      k[a] = -1;
+    }
+    if (a == D) break;
+  }
+}
+
+}  // namespace
+
+template <int D>
+std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& grid, float band,
+                                const MlslsSettings& settings, bool whole_grid,
+                                const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi) {
+  const double dx = grid.dx();
+  const double r_cp = band;
+  const int reach = static_cast<int>(std::ceil(r_cp / dx)) + 1;
+  Index<D> lo = Index<D>::Zero(), hi = whole_grid ? grid.resolution() : Index<D>::Zero();
+  if (!whole_grid && !particles.empty()) {
+    lo = Index<D>::Constant(std::numeric_limits<int>::max());
+    hi = Index<D>::Constant(std::numeric_limits<int>::min());
+    for (const Vec<D>& x : particles.position) {
+      const Index<D> c = grid.cellContaining(x);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    lo -= Index<D>::Constant(reach);
+    hi += Index<D>::Constant(reach + 1);
+  }
+  phi = RegionalLevelSet<D>(grid, lo, hi, band);
+  const std::size_t count = phi.storedCells();
+  if (count == 0) return 0;
+  if (particles.empty()) {
+    for (std::size_t n = 0; n < count; ++n)
+      phi.setStored(n, previous.value(phi.cellAt(n)) < 0 ? -band : band);
+    return 0;
+  }
+
+  const Index<D> m = phi.hi() - phi.lo();
+  std::size_t stride[3] = {1, 1, 1};
+  for (int a = 1; a < D; ++a) stride[a] = stride[a - 1] * static_cast<std::size_t>(m[a - 1]);
+  auto localOf = [&](const Index<D>& c) {
+    std::size_t n = 0;
+    for (int a = 0; a < D; ++a) n += static_cast<std::size_t>(c[a] - phi.lo()[a]) * stride[a];
+    return n;
+  };
+  const NeighbourGrid<D> neighbours(grid, particles.position);
+
+  // Layer 0: the cells holding a particle and their neighbours, with their exact closest.
+  enum : char { kUnknown = 0, kQueued = 1, kBand = 2, kFar = 3 };
+  std::vector<char> status(count, kUnknown);
+  std::vector<std::int32_t> closest(count, -1);
+  std::vector<std::size_t> frontier;
+  for (const Vec<D>& x : particles.position) {
+    const std::size_t n = localOf(grid.cellContaining(x));
+    if (status[n] == kUnknown) {
+      status[n] = kQueued;
+      frontier.push_back(n);
+    }
+  }
+  const std::size_t holding = frontier.size();
+  for (std::size_t f = 0; f < holding; ++f)
+    forEachNeighbour<D>(phi.cellAt(frontier[f]) - phi.lo(), m, stride, [&](std::size_t n) {
+      if (status[n] != kUnknown) return;
+      status[n] = kQueued;
+      frontier.push_back(n);
+    });
+  auto centreOf = [&](std::size_t n) { return grid.cellCenter(phi.cellAt(n)); };
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(frontier.size()); ++f) {
+    const std::size_t n = frontier[static_cast<std::size_t>(f)];
+    closest[n] = static_cast<std::int32_t>(neighbours.closest(centreOf(n), 2.0 * dx));
+  }
+  for (std::size_t n : frontier) status[n] = kBand;
+
+  // Outer layers: each new cell takes the best of its known neighbours' closest particles.
+  for (int layer = 1; layer <= reach && !frontier.empty(); ++layer) {
+    std::vector<std::size_t> next;
+    for (std::size_t f : frontier)
+      forEachNeighbour<D>(phi.cellAt(f) - phi.lo(), m, stride, [&](std::size_t n) {
+        if (status[n] != kUnknown) return;
+        status[n] = kQueued;
+        next.push_back(n);
+      });
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(next.size()); ++f) {
+      const std::size_t n = next[static_cast<std::size_t>(f)];
+      const Vec<D> x = centreOf(n);
+      double best = std::numeric_limits<double>::infinity();
+      forEachNeighbour<D>(phi.cellAt(n) - phi.lo(), m, stride, [&](std::size_t k) {
+        if (status[k] != kBand || closest[k] < 0) return;
+        const double d2 =
+            (particles.position[static_cast<std::size_t>(closest[k])] - x).squaredNorm();
+        if (d2 < best || (d2 == best && closest[k] < closest[n])) {
+          best = d2;
+          closest[n] = closest[k];
+        }
+      });
+    }
+    for (std::size_t n : next) status[n] = kBand;
+    frontier = std::move(next);
+  }
+
+  // Two Jacobi passes over the reached cells repair candidates the layer order got wrong.
+  std::vector<std::size_t> reached;
+  for (std::size_t n = 0; n < count; ++n)
+    if (status[n] == kBand) reached.push_back(n);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::int32_t> improved(closest);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::ptrdiff_t r = 0; r < static_cast<std::ptrdiff_t>(reached.size()); ++r) {
+      const std::size_t n = reached[static_cast<std::size_t>(r)];
+      const Vec<D> x = centreOf(n);
+      double best =
+          closest[n] < 0
+              ? std::numeric_limits<double>::infinity()
+              : (particles.position[static_cast<std::size_t>(closest[n])] - x).squaredNorm();
+      forEachNeighbour<D>(phi.cellAt(n) - phi.lo(), m, stride, [&](std::size_t k) {
+        if (closest[k] < 0) return;
+        const double d2 =
+            (particles.position[static_cast<std::size_t>(closest[k])] - x).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          improved[n] = closest[k];
+        }
+      });
+    }
+    closest.swap(improved);
+  }
+
+  // Band cells: within r_CP of their closest particle. One fit per distinct closest particle.
+  std::vector<std::size_t> band_cells;
+  std::vector<std::int32_t> slot(particles.size(), -1);
+  std::vector<std::size_t> fitted;
+  for (std::size_t n = 0; n < count; ++n) {
+    if (status[n] != kBand) continue;
+    const std::size_t p = static_cast<std::size_t>(closest[n]);
+    if (closest[n] < 0 || (particles.position[p] - centreOf(n)).norm() > r_cp) {
+      status[n] = kUnknown;
+      continue;
+    }
+    band_cells.push_back(n);
+    if (slot[p] < 0) {
+      slot[p] = static_cast<std::int32_t>(fitted.size());
+      fitted.push_back(p);
+    }
+  }
+  for (std::size_t n = 0; n < count; ++n)
+    if (status[n] != kBand) status[n] = kUnknown;
+  std::vector<MlsFit<D>> fits(fitted.size());
+  const double r_mls = settings.mls_radius * dx;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(fitted.size()); ++k)
+    fits[static_cast<std::size_t>(k)] =
+        fitMls(particles, neighbours, fitted[static_cast<std::size_t>(k)], r_mls, dx);
+
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(band_cells.size()); ++b) {
+    const std::size_t n = band_cells[static_cast<std::size_t>(b)];
+    const std::size_t p = static_cast<std::size_t>(closest[n]);
+    const Vec<D> x = centreOf(n);
+    const MlsProjection<D> proj = projectOntoMls(fits[static_cast<std::size_t>(slot[p])], x);
+    const Vec<D> to_particle = x - particles.position[p];
+    const double dp = to_particle.norm();
+    double value = proj.distance;
+    if (!(std::abs(value) < dp)) value = (particles.normal[p].dot(to_particle) < 0 ? -dp : dp);
+    // Beyond the end of a surface (a filament's tip, the projection clamped to the neighbours'
+    // extent) the offset is tangential and one normal cannot tell the side: let the
+    // neighbours' normals vote, each on its own offset.
+    if (proj.clamped || fits[static_cast<std::size_t>(slot[p])].degree < 2) {
+      double vote = 0.0;
+      neighbours.forEachWithin(particles.position[p], r_mls, [&](std::uint32_t q, double d2) {
+        vote += (1.0 - d2 / (r_mls * r_mls)) * particles.normal[q].dot(x - particles.position[q]);
+      });
+      value = vote < 0 ? -std::abs(value) : std::abs(value);
+    }
+    phi.setStored(n, static_cast<float>(value));
+  }
+
+  // Outside the band: ±band with the sign φ_i had there before this substep. The interface
+  // moved at most r_N/2 (the CFL bound) and stays inside the new band, so no cell outside the
+  // band changed sides; a flood fill from the band would leak through any gap in it.
+  for (std::size_t n = 0; n < count; ++n)
+    if (status[n] != kBand) phi.setStored(n, previous.value(phi.cellAt(n)) < 0 ? -band : band);
+  std::size_t fallbacks = 0;
+  for (const MlsFit<D>& fit : fits) fallbacks += fit.degree < 2 ? 1 : 0;
+  return fallbacks;
+}
+
+template <int D>
+void ParticleToGrid<D>::run(SimState<D>& state, double) {
+  InterfaceState<D>& in = state.interfaces;
+  std::size_t particles = 0, band_cells = 0, fallbacks = 0;
+  for (std::size_t id = 0; id < in.phi.size(); ++id) {
+    RegionalLevelSet<D> rebuilt;
+    fallbacks += reconstructLevelSet(state.particles[id], state.grid, in.band, this->settings_,
+                                     id == 0, in.phi[id], rebuilt);
+    in.phi[id] = std::move(rebuilt);
+    particles += state.particles[id].size();
+  }
+  projectOverlapsAndRebuild(in);
+  for (const RegionalLevelSet<D>& phi : in.phi)
+    for (std::size_t n = 0; n < phi.storedCells(); ++n)
+      band_cells += std::abs(phi.data()[n]) < in.band ? 1 : 0;
+  this->diagnostics_ = {{"particles", static_cast<double>(particles)},
+                        {"band_cells", static_cast<double>(band_cells)},
+                        {"fit_fallbacks", static_cast<double>(fallbacks)}};
+}
+
+template std::size_t reconstructLevelSet<2>(const ParticleSet<2>&, const Grid<2>&, float,
+                                            const MlslsSettings&, bool, const RegionalLevelSet<2>&,
+                                            RegionalLevelSet<2>&);
+template std::size_t reconstructLevelSet<3>(const ParticleSet<3>&, const Grid<3>&, float,
+                                            const MlslsSettings&, bool, const RegionalLevelSet<3>&,
+                                            RegionalLevelSet<3>&);
+template class ParticleToGrid<2>;
+template class ParticleToGrid<3>;
+
+}  // namespace bubblesim::cpu

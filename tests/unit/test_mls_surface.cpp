@@ -1,0 +1,206 @@
+// MLSLS appendix A/B building blocks: the MLS fit, Newton projection, band reconstruction and
+// grid-to-particle reseeding (issue #4 unit tests).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <random>
+
+#include "cpu/tracking/mls_surface.h"
+#include "cpu/tracking/mlsls_tracker.h"
+
+namespace bubblesim::cpu {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Exact signed distance of a sphere/circle stored in a box level set around it.
+template <int D>
+RegionalLevelSet<D> sphereLevelSet(const Grid<D>& grid, const Vec<D>& centre, double radius,
+                                   float band) {
+  RegionalLevelSet<D> phi(grid, Index<D>::Zero(), grid.resolution(), band);
+  phi.forEachCell([&](const Index<D>& c) {
+    phi.set(c, static_cast<float>((grid.cellCenter(c) - centre).norm() - radius));
+  });
+  return phi;
+}
+
+template <int D>
+Grid<D> unitGrid(int n) {
+  return Grid<D>(Vec<D>::Zero(), 1.0 / n, Index<D>::Constant(n));
+}
+
+TEST(TestMlsSurface, FitReproducesAnExactQuadratic2D) {
+  // Points on y = 0.3 + 0.2 x + 1.5 x² (a quadratic graph in the frame of the particle at the
+  // origin, normal +y), spacing dx/8.
+  const double dx = 0.05;
+  ParticleSet<2> set;
+  auto height = [](double x) { return 0.3 * 0.05 + 0.2 * x + 1.5 * x * x; };
+  for (int k = -20; k <= 20; ++k) {
+    const double x = k * dx / 8;
+    const Vec<2> n = Vec<2>(-(0.2 + 3.0 * x), 1.0).normalized();
+    set.add(Vec<2>(x, height(x)), n);
+  }
+  const Grid<2> grid(Vec<2>(-1, -1), dx, Index<2>(40, 40));
+  const NeighbourGrid<2> bins(grid, set.position);
+  const std::size_t centre = 20;
+  // The frame at the centre particle is tilted by its normal, so the fitted h is the same curve
+  // in rotated coordinates: check geometry, not coefficients.
+  const MlsFit<2> fit = fitMls(set, bins, centre, 2 * dx, dx);
+  ASSERT_EQ(fit.degree, 2);
+  for (double x : {-0.04, -0.01, 0.0, 0.02, 0.035}) {
+    const Vec<2> on(x, height(x));
+    const MlsProjection<2> p = projectOntoMls(fit, on);
+    // A tilted parabola is not a graph over the tilted axis exactly: allow the fit's O(ξ³).
+    EXPECT_LT((p.point - on).norm(), 1e-3 * dx) << x;
+  }
+  // Curvature at the vertex region against κ = y'' / (1 + y'²)^{3/2}, sign: region below.
+  const double x0 = set.position[centre][0];
+  const double exact = -3.0 / std::pow(1 + std::pow(0.2 + 3.0 * x0, 2), 1.5);
+  EXPECT_NEAR(projectOntoMls(fit, set.position[centre]).curvature, exact, 2e-2 * std::abs(exact));
+}
+
+TEST(TestMlsSurface, FitReproducesAnAxisAlignedQuadratic3D) {
+  // Particles on z = β·b exactly, normals +z at the centre particle: the fit must return β.
+  const double dx = 0.1;
+  const double beta[6] = {0.0, 0.1, -0.2, 0.8, 0.3, -0.5};  // in units of dx
+  auto h = [&](double u, double v) {
+    return beta[0] + beta[1] * u + beta[2] * v + beta[3] * u * u + beta[4] * u * v +
+           beta[5] * v * v;
+  };
+  ParticleSet<3> set;
+  set.add(Vec<3>::Zero(), Vec<3>(0, 0, 1));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uni(-1.8, 1.8);
+  for (int k = 0; k < 120; ++k) {
+    const double u = uni(rng), v = uni(rng);
+    set.add(Vec<3>(u * dx, v * dx, h(u, v) * dx), Vec<3>(0, 0, 1));
+  }
+  const Grid<3> grid(Vec<3>::Constant(-1), dx, Index<3>::Constant(20));
+  const NeighbourGrid<3> bins(grid, set.position);
+  MlsFit<3> fit = fitMls(set, bins, 0, 2 * dx, dx);
+  ASSERT_EQ(fit.degree, 2);
+  // The frame's tangents are some rotation about +z: compare h at points instead of β.
+  for (int k = 0; k < 10; ++k) {
+    const double u = 0.5 * uni(rng), v = 0.5 * uni(rng);
+    const Vec<3> on(u * dx, v * dx, h(u, v) * dx);
+    EXPECT_LT(std::abs(projectOntoMls(fit, on).distance), 1e-9 * dx);
+  }
+}
+
+TEST(TestMlsSurface, NewtonProjectionOntoCircleAndSphere) {
+  const int n = 32;
+  {
+    const Grid<2> grid = unitGrid<2>(n);
+    const double dx = grid.dx(), radius = 8 * dx;
+    const Vec<2> centre(0.5, 0.5);
+    const RegionalLevelSet<2> phi = sphereLevelSet(grid, centre, radius, 4.5 * dx);
+    MlslsSettings settings;
+    const ParticleSet<2> set = seedParticles(phi, grid, settings, 1, 0);
+    const NeighbourGrid<2> bins(grid, set.position);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> angle(0, 2 * kPi), offset(-1.5, 1.5);
+    for (int k = 0; k < 50; ++k) {
+      const double t = angle(rng);
+      const Vec<2> dir(std::cos(t), std::sin(t));
+      const Vec<2> x = centre + (radius + offset(rng) * dx) * dir;
+      const std::size_t p = static_cast<std::size_t>(bins.closest(x, 3 * dx));
+      const MlsFit<2> fit = fitMls(set, bins, p, 2 * dx, dx);
+      const MlsProjection<2> proj = projectOntoMls(fit, x);
+      // Newton converged: the offset is along the fit's normal, and the point is on the fit.
+      const Vec<2> off = x - proj.point;
+      EXPECT_LT(std::abs(off.dot(Vec<2>(-proj.normal[1], proj.normal[0]))), 1e-6 * dx);
+      EXPECT_LT(std::abs(std::abs(proj.distance) - off.norm()), 1e-9 * dx);
+      // ... and it lands on the circle to the fit's accuracy.
+      EXPECT_LT(std::abs((proj.point - centre).norm() - radius), 1e-2 * dx);
+      EXPECT_NEAR(proj.curvature, 1.0 / radius, 0.05 / radius);
+    }
+  }
+  {
+    const Grid<3> grid = unitGrid<3>(24);
+    const double dx = grid.dx(), radius = 6 * dx;
+    const Vec<3> centre(0.5, 0.5, 0.5);
+    const RegionalLevelSet<3> phi = sphereLevelSet(grid, centre, radius, 4.5 * dx);
+    MlslsSettings settings;
+    settings.particles_per_cell = 16;
+    const ParticleSet<3> set = seedParticles(phi, grid, settings, 1, 0);
+    const NeighbourGrid<3> bins(grid, set.position);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> gauss;
+    for (int k = 0; k < 30; ++k) {
+      const Vec<3> dir = Vec<3>(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const Vec<3> x = centre + (radius + 0.7 * dx) * dir;
+      const std::size_t p = static_cast<std::size_t>(bins.closest(x, 3 * dx));
+      const MlsProjection<3> proj = projectOntoMls(fitMls(set, bins, p, 2 * dx, dx), x);
+      const Vec<3> off = x - proj.point;
+      EXPECT_LT(off.cross(proj.normal).norm(), 1e-6 * dx);
+      EXPECT_LT(std::abs((proj.point - centre).norm() - radius), 1e-2 * dx);
+      EXPECT_NEAR(proj.curvature, 2.0 / radius, 0.1 / radius);
+    }
+  }
+}
+
+TEST(TestMlsSurface, SphereBandReconstructionMatchesExactDistance) {
+  const Grid<3> grid = unitGrid<3>(32);
+  const double dx = grid.dx(), radius = 8 * dx;
+  const Vec<3> centre(0.51, 0.48, 0.5);
+  const float band = static_cast<float>(4.5 * dx);
+  const RegionalLevelSet<3> exact = sphereLevelSet(grid, centre, radius, band);
+  MlslsSettings settings;
+  settings.particles_per_cell = 16;
+  const ParticleSet<3> set = seedParticles(exact, grid, settings, 1, 0);
+  RegionalLevelSet<3> phi;
+  reconstructLevelSet(set, grid, band, settings, false, exact, phi);
+  double worst = 0.0;
+  std::size_t checked = 0;
+  phi.forEachCell([&](const Index<3>& c) {
+    const double d = (grid.cellCenter(c) - centre).norm() - radius;
+    if (std::abs(d) > 4 * dx) return;
+    worst = std::max(worst, std::abs(phi.value(c) - d));
+    ++checked;
+  });
+  EXPECT_GT(checked, 1000u);
+  EXPECT_LT(worst, 1e-2 * dx);
+  // Far from the band: +band outside, -band inside.
+  EXPECT_EQ(phi.value(grid.cellContaining(centre)), -band);
+}
+
+TEST(TestMlsSurface, ReseedingKeepsEveryInterfaceCellPopulated) {
+  const Grid<2> grid = unitGrid<2>(48);
+  const double dx = grid.dx(), radius = 10 * dx;
+  const Vec<2> centre(0.5, 0.52);
+  const float band = static_cast<float>(4.5 * dx);
+  const RegionalLevelSet<2> exact = sphereLevelSet(grid, centre, radius, band);
+  MlslsSettings settings;
+  ParticleSet<2> set = seedParticles(exact, grid, settings, 1, 0);
+  // Thin the set heavily on one side, as a stretching flow would.
+  std::vector<char> keep(set.size(), 1);
+  for (std::size_t p = 0; p < set.size(); ++p)
+    if (set.position[p][0] > centre[0] && p % 5 != 0) keep[p] = 0;
+  set.keep(keep);
+  RegionalLevelSet<2> phi;
+  reconstructLevelSet(set, grid, band, settings, false, exact, phi);
+  correctParticles(phi, grid, settings, 1, 1, set);
+  const NeighbourGrid<2> bins(grid, set.position);
+  // Every interface cell (the circle within Δx/2 of its centre) has at least n_seed/2 particles
+  // within Δx of its centre: the sampling density reseeding maintains.
+  std::size_t interface_cells = 0;
+  for (int j = 0; j < 48; ++j)
+    for (int i = 0; i < 48; ++i) {
+      const Index<2> c(i, j);
+      if (!(std::abs((grid.cellCenter(c) - centre).norm() - radius) < 0.5 * dx)) continue;
+      ++interface_cells;
+      int near = 0;
+      bins.forEachWithin(grid.cellCenter(c), dx, [&](std::uint32_t, double) { ++near; });
+      EXPECT_GE(2 * near, settings.particles_per_cell) << i << "," << j;
+    }
+  EXPECT_GT(interface_cells, 50u);
+  // And every particle sits on the circle (the thinned side's fits rest on a fifth of the
+  // particles: 5e-2·Δx there, 1e-3·Δx on the full side).
+  for (const Vec<2>& x : set.position)
+    EXPECT_LT(std::abs((x - centre).norm() - radius), (x[0] > centre[0] ? 5e-2 : 1e-3) * dx);
+}
+
+}  // namespace
+}  // namespace bubblesim::cpu
