@@ -50,6 +50,7 @@ target_link_libraries(bubblesim_core
 
 add_library(bubblesim_io STATIC
   io/atomic_file.cpp
+  io/checkpoint.cpp
   io/frame_writer.cpp
   io/run_report.cpp
   io/machine_info.cpp

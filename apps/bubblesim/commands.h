@@ -22,6 +22,12 @@ struct RunOptions {
   std::string max_memory;         // --max-memory SIZE; empty: no cap
   std::vector<std::string> vary;  // --vary /pointer=v1,v2,...: run one variant
   std::string task_index;         // --task-index I; empty: SLURM_ARRAY_TASK_ID
+  int checkpoint_every = 0;       // --checkpoint-every N frames; 0: off
+  double checkpoint_wall = 0.0;   // --checkpoint-wall MINUTES; 0: off
+  int keep_checkpoints = 3;       // --keep-checkpoints K
+  bool resume = false;            // --resume
+  int resume_from = 0;            // --resume-from FRAME; 0: the newest that validates
+  bool force = false;             // --force: resume despite another scene hash
 };
 
 struct ValidateOptions {

@@ -55,6 +55,26 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--task-index", run.task_index,
                       "Which variant of --vary, from 0 (default: SLURM_ARRAY_TASK_ID); output goes "
                       "to <out>/variant_<i>");
+  run_cmd
+      ->add_option("--checkpoint-every", run.checkpoint_every,
+                   "Write <out>/checkpoints/ckpt.<frame>.bin after every N-th frame")
+      ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--checkpoint-wall", run.checkpoint_wall,
+                   "Also checkpoint after the first frame that ends past each MINUTES of wall time")
+      ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--keep-checkpoints", run.keep_checkpoints,
+                   "How many of the newest checkpoints to keep (default 3)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--resume", run.resume,
+                    "Continue from the newest checkpoint in --out that validates");
+  run_cmd
+      ->add_option("--resume-from", run.resume_from,
+                   "Continue from the checkpoint of this frame (implies --resume)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--force", run.force,
+                    "Resume even from a checkpoint written for another scene hash");
 
   ValidateOptions validate;
   CLI::App* validate_cmd =

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 
 #include "apps/bubblesim/backend.h"
@@ -16,6 +17,7 @@
 #include "apps/bubblesim/stage_factory.h"
 #include "apps/bubblesim/thread_limit.h"
 #include "core/io/atomic_file.h"
+#include "core/io/checkpoint.h"
 #include "core/io/frame_writer.h"
 #include "core/io/machine_info.h"
 #include "core/io/run_report.h"
@@ -25,6 +27,7 @@
 #include "core/sim/memory_estimate.h"
 #include "core/sim/simulation.h"
 #include "core/sim/stage_plan.h"
+#include "core/sim/state_bytes.h"
 #include "cpu/flow/prescribed_velocity.h"
 
 namespace bubblesim {
@@ -95,6 +98,88 @@ FrameRange parseFrames(const std::string& text, int scene_frames) {
   return range;
 }
 
+void warn(const std::string& text) {
+  std::cerr << "bubblesim: warning: " << text << "\n";
+}
+
+// --resume / --resume-from: restores the newest checkpoint in <folder>/checkpoints that validates
+// (a damaged one is reported and skipped) and the report's rows up to its frame. Returns the
+// frame it continues after (0: no checkpoint, from the start).
+template <int D>
+int resumeRun(Simulation<D>& sim, const Scene& scene, const RunOptions& options,
+              const std::string& folder, const FrameRange& range, RunReport& report,
+              Progress& progress) {
+  auto found = listCheckpoints(folder);
+  if (options.resume_from > 0) {
+    std::vector<std::pair<int, std::string>> picked;
+    for (const auto& entry : found)
+      if (entry.first == options.resume_from) picked.push_back(entry);
+    if (picked.empty())
+      throw CommandError{exit_code::kNoInput, "--resume-from " +
+                                                  std::to_string(options.resume_from) + ": no " +
+                                                  checkpointPath(folder, options.resume_from)};
+    found = picked;
+  }
+  for (const auto& [frame, path] : found) {
+    Checkpoint checkpoint;
+    try {
+      checkpoint = readCheckpoint(path);
+    } catch (const CheckpointError& e) {
+      warn(path + ": " + e.what() + "; skipped");
+      continue;
+    }
+    if (checkpoint.frame != frame) {
+      warn(path + ": holds frame " + std::to_string(checkpoint.frame) + "; skipped");
+      continue;
+    }
+    if (frame > range.last) {
+      warn(path + ": frame " + std::to_string(frame) + " is past the last frame " +
+           std::to_string(range.last) + "; skipped");
+      continue;
+    }
+    if (checkpoint.scene_hash != scene.hash) {
+      if (!options.force)
+        throw CommandError{exit_code::kBadScene,
+                           path + ": written for scene hash " + checkpoint.scene_hash +
+                               ", but this scene's hash is " + scene.hash +
+                               " (the scene changed); refusing to resume (--force resumes "
+                               "anyway)"};
+      warn(path + ": written for scene hash " + checkpoint.scene_hash + ", this scene is " +
+           scene.hash + "; resuming anyway (--force)");
+    }
+    try {
+      sim.loadState(checkpoint.payload);
+    } catch (const StateFormatError& e) {
+      throw CommandError{exit_code::kBadScene, path + ": does not fit this scene (" + e.what() +
+                                                   "); start afresh without --resume"};
+    }
+    nlohmann::json previous;
+    std::ifstream in(folder + "/report.json");
+    if (in) {
+      try {
+        previous = nlohmann::json::parse(in);
+      } catch (const std::exception&) {
+        warn(folder + "/report.json cannot be parsed; its frame rows are lost");
+      }
+    }
+    const int kept = previous.is_object() && previous.contains("frames")
+                         ? report.restoreFrames(previous.at("frames"), frame)
+                         : report.restoreFrames(nlohmann::json::array(), frame);
+    if (kept != frame)
+      warn(folder + "/report.json holds " + std::to_string(kept) + " of the " +
+           std::to_string(frame) + " frame rows before the checkpoint");
+    progress.message("resuming after frame " + std::to_string(frame) + " from " + path);
+    return frame;
+  }
+  if (options.resume_from > 0)
+    throw CommandError{exit_code::kNoInput, "--resume-from " + std::to_string(options.resume_from) +
+                                                ": " + checkpointPath(folder, options.resume_from) +
+                                                " cannot be used"};
+  warn("--resume: no usable checkpoint in " + checkpointFolder(folder) +
+       "/; starting from frame 1");
+  return 0;
+}
+
 template <int D>
 int simulate(const Scene& scene, const RunOptions& options, const RunContext& context,
              const FrameRange& range, const Backend& backend, const ThreadLimit& threads) {
@@ -154,7 +239,28 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
   progress.message("writing frames " + std::to_string(range.first) + "-" +
                    std::to_string(range.last) + " to " + folder + "/");
 
+  const bool resume = options.resume || options.resume_from > 0;
+  const int start_frame =
+      resume ? resumeRun(sim, scene, options, folder, range, report, progress) : 0;
+
+  // The state at the last completed frame, kept in memory: a signal in the middle of a frame
+  // checkpoints it (the frame's partial substeps are dropped and simulated again on resume).
+  std::vector<char> frame_state;
+  int frame_state_frame = start_frame;
+  auto checkpoint = [&](int frame) {
+    const std::string path = checkpointPath(folder, frame);
+    ensureWritableFolder(checkpointFolder(folder));
+    writeCheckpoint(path, {frame, scene.hash, frame_state});
+    pruneCheckpoints(folder, options.keep_checkpoints);
+    progress.message("checkpoint " + path);
+  };
+  const auto wall_start = std::chrono::steady_clock::now();
+  int wall_checkpoints = 0;
+
   auto stopped = [&](int frame) {
+    // Empty before the first frame of this run ends: nothing new to save (a resumed run's
+    // checkpoint is already on disk).
+    if (!frame_state.empty() && frame_state_frame == frame) checkpoint(frame);
     report.setStatus("stopped by signal " + std::to_string(g_signal.load()) + " after frame " +
                      std::to_string(frame));
     report.write();
@@ -163,7 +269,7 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     return exit_code::kStopped;
   };
 
-  for (int f = 1; f <= range.last; ++f) {
+  for (int f = start_frame + 1; f <= range.last; ++f) {
     const auto t0 = std::chrono::steady_clock::now();
     FrameStats stats;
     try {
@@ -207,6 +313,17 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     report.addFrame(record);
     report.write();
     progress.frameDone(stats.frame, stats.time, stats.substeps, record.wall_s, record.file);
+    frame_state = sim.saveState();
+    frame_state_frame = f;
+    const double minutes =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() / 60;
+    bool due = options.checkpoint_every > 0 && f % options.checkpoint_every == 0;
+    if (options.checkpoint_wall > 0 &&
+        minutes >= (wall_checkpoints + 1) * options.checkpoint_wall) {
+      wall_checkpoints = static_cast<int>(minutes / options.checkpoint_wall);
+      due = true;
+    }
+    if (due && !(g_stop.load() && f < range.last)) checkpoint(f);
     if (g_stop.load() && f < range.last) return stopped(f);
   }
   report.setStatus("complete");

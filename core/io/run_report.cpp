@@ -32,6 +32,16 @@ void RunReport::addFrame(const FrameRecord& r) {
   frames_.push_back(std::move(row));
 }
 
+int RunReport::restoreFrames(const nlohmann::json& frames, int last_frame) {
+  frames_ = nlohmann::json::array();
+  if (!frames.is_array()) return 0;
+  for (const nlohmann::json& row : frames)
+    if (row.is_object() && row.contains("frame") && row.at("frame").is_number_integer() &&
+        row.at("frame").get<int>() <= last_frame)
+      frames_.push_back(row);
+  return static_cast<int>(frames_.size());
+}
+
 nlohmann::json RunReport::toJson() const {
   std::uint64_t written = 0;
   std::uint64_t files = 0;

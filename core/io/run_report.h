@@ -40,6 +40,9 @@ class RunReport {
  public:
   RunReport(std::string path, nlohmann::json scene, nlohmann::json machine);
   void addFrame(const FrameRecord& record);
+  // Resuming: the frame rows of an earlier report.json (its "frames" array) up to `last_frame`;
+  // later rows are dropped (those frames are simulated again). Returns how many were kept.
+  int restoreFrames(const nlohmann::json& frames, int last_frame);
   void setStatus(const std::string& status) { status_ = status; }
   // The frame size `validate` estimates (estimateFrameSize), beside the sizes written.
   void setEstimatedFrameBytes(std::uint64_t bytes) { estimated_frame_bytes_ = bytes; }

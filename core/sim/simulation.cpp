@@ -1,9 +1,12 @@
 #include "core/sim/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
+#include "core/sim/state_bytes.h"
 #include "core/sim/time_step_limits.h"
 
 namespace bubblesim {
@@ -95,6 +98,170 @@ FrameStats Simulation<D>::advanceFrame(const std::atomic<bool>* stop) {
   state_.frame = stats.frame;
   stats.time = state_.time;
   return stats;
+}
+
+namespace {
+
+using state_bytes::get;
+using state_bytes::getVector;
+using state_bytes::put;
+using state_bytes::putVector;
+
+template <int D>
+void putIndex(std::vector<char>& out, const Index<D>& c) {
+  for (int a = 0; a < D; ++a) put<std::int32_t>(out, c[a]);
+}
+
+template <int D>
+Index<D> getIndex(const char*& p, const char* end) {
+  Index<D> c;
+  for (int a = 0; a < D; ++a) c[a] = get<std::int32_t>(p, end);
+  return c;
+}
+
+template <int D>
+void putPoints(std::vector<char>& out, const std::vector<Vec<D>>& points) {
+  put<std::uint64_t>(out, points.size());
+  for (const Vec<D>& x : points)
+    for (int a = 0; a < D; ++a) put<double>(out, x[a]);
+}
+
+template <int D>
+void getPoints(const char*& p, const char* end, std::vector<Vec<D>>& points) {
+  const auto n = get<std::uint64_t>(p, end);
+  if (n > static_cast<std::uint64_t>(end - p) / (D * sizeof(double)))
+    throw StateFormatError("truncated particles");
+  points.resize(static_cast<std::size_t>(n));
+  for (Vec<D>& x : points)
+    for (int a = 0; a < D; ++a) x[a] = get<double>(p, end);
+}
+
+template <typename T, int D>
+void getField(const char*& p, const char* end, Field<T, D>& field, const char* what) {
+  std::vector<T> values;
+  getVector(p, end, values);
+  if (values.size() != field.size())
+    throw StateFormatError(std::string(what) + ": " + std::to_string(values.size()) +
+                           " values for a grid of " + std::to_string(field.size()) + " cells");
+  std::copy(values.begin(), values.end(), field.data());
+}
+
+template <int D>
+void putMac(std::vector<char>& out, const MacField<D>& u) {
+  for (int a = 0; a < D; ++a) putVector(out, u.component(a));
+}
+
+template <int D>
+void getMac(const char*& p, const char* end, MacField<D>& u, const char* what) {
+  for (int a = 0; a < D; ++a) {
+    std::vector<float> values;
+    getVector(p, end, values);
+    if (values.size() != u.component(a).size())
+      throw StateFormatError(std::string(what) + ": face count does not match the grid");
+    u.component(a) = std::move(values);
+  }
+}
+
+}  // namespace
+
+template <int D>
+std::vector<char> Simulation<D>::saveState() const {
+  using namespace state_bytes;
+  std::vector<char> out;
+  const SimState<D>& s = state_;
+  put<std::int32_t>(out, D);
+  putIndex<D>(out, s.grid.resolution());
+  put<double>(out, s.time);
+  put<std::int32_t>(out, s.frame);
+  put<std::int64_t>(out, s.substep);
+  putMac(out, s.velocity);
+  putMac(out, s.interface_curvature);
+  const InterfaceState<D>& in = s.interfaces;
+  put<float>(out, in.band);
+  putVector(out, std::vector<std::int32_t>(in.chi.data(), in.chi.data() + in.chi.size()));
+  putVector(out,
+            std::vector<float>(in.phi_global.data(), in.phi_global.data() + in.phi_global.size()));
+  put<std::int32_t>(out, in.table.size());
+  for (const RegionInfo& r : in.table.rows()) put<double>(out, r.rest_volume);
+  put<std::uint64_t>(out, in.phi.size());
+  for (const RegionalLevelSet<D>& phi : in.phi) {
+    putIndex<D>(out, phi.lo());
+    putIndex<D>(out, phi.hi());
+    put<float>(out, phi.band());
+    putVector(out, std::vector<float>(phi.data(), phi.data() + phi.storedCells()));
+  }
+  put<std::uint64_t>(out, s.particles.size());
+  for (const ParticleSet<D>& set : s.particles) {
+    putPoints<D>(out, set.position);
+    putPoints<D>(out, set.normal);
+  }
+  put<std::uint64_t>(out, stages_.size());
+  for (const auto& stage : stages_) {
+    putString(out, stage->name());
+    std::vector<char> blob;
+    stage->saveState(blob);
+    putVector(out, blob);
+  }
+  return out;
+}
+
+template <int D>
+void Simulation<D>::loadState(const std::vector<char>& bytes) {
+  using namespace state_bytes;
+  const char* p = bytes.data();
+  const char* end = p + bytes.size();
+  SimState<D>& s = state_;
+  if (get<std::int32_t>(p, end) != D) throw StateFormatError("saved for another dimension");
+  if (getIndex<D>(p, end) != s.grid.resolution())
+    throw StateFormatError("saved for another grid resolution");
+  s.time = get<double>(p, end);
+  s.frame = get<std::int32_t>(p, end);
+  s.substep = get<std::int64_t>(p, end);
+  getMac(p, end, s.velocity, "velocity");
+  getMac(p, end, s.interface_curvature, "interface curvature");
+  InterfaceState<D>& in = s.interfaces;
+  in.band = get<float>(p, end);
+  getField(p, end, in.chi, "chi_G");
+  getField(p, end, in.phi_global, "phi_G");
+  if (get<std::int32_t>(p, end) != in.table.size())
+    throw StateFormatError("saved for another number of regions");
+  for (int r = 0; r < in.table.size(); ++r) in.table[r].rest_volume = get<double>(p, end);
+  if (get<std::uint64_t>(p, end) != in.phi.size())
+    throw StateFormatError("saved for another number of regional level sets");
+  for (RegionalLevelSet<D>& phi : in.phi) {
+    const Index<D> lo = getIndex<D>(p, end);
+    const Index<D> hi = getIndex<D>(p, end);
+    const float band = get<float>(p, end);
+    std::vector<float> values;
+    getVector(p, end, values);
+    RegionalLevelSet<D> restored(s.grid, lo, hi, band);
+    if (restored.lo() != lo || restored.hi() != hi || restored.storedCells() != values.size())
+      throw StateFormatError("a regional level set does not fit the grid");
+    std::copy(values.begin(), values.end(), restored.data());
+    phi = std::move(restored);
+  }
+  s.particles.resize(static_cast<std::size_t>(get<std::uint64_t>(p, end)));
+  for (ParticleSet<D>& set : s.particles) {
+    getPoints<D>(p, end, set.position);
+    getPoints<D>(p, end, set.normal);
+    if (set.normal.size() != set.position.size())
+      throw StateFormatError("particle normals do not match the positions");
+  }
+  if (get<std::uint64_t>(p, end) != stages_.size())
+    throw StateFormatError("saved for another set of stages");
+  for (const auto& stage : stages_) {
+    const std::string name = getString(p, end);
+    if (name != stage->name())
+      throw StateFormatError("saved stage \"" + name + "\" where this run has \"" + stage->name() +
+                             "\"");
+    std::vector<char> blob;
+    getVector(p, end, blob);
+    const char* q = blob.data();
+    stage->loadState(s, q, blob.data() + blob.size());
+    if (q != blob.data() + blob.size())
+      throw StateFormatError("stage \"" + name + "\": state of the wrong size");
+  }
+  if (p != end) throw StateFormatError("trailing bytes after the state");
 }
 
 template class Simulation<2>;

@@ -46,6 +46,12 @@ class Simulation {
   // Advances to the end of the next frame; returns early (interrupted) when *stop becomes true.
   FrameStats advanceFrame(const std::atomic<bool>* stop = nullptr);
 
+  // The whole evolving state (SimState, rest volumes, every stage's saveState) as bytes, and
+  // back: loadState restores what saveState wrote for the same scene and stages, so the run
+  // continues bit-identically. Throws StateFormatError on bytes that do not fit.
+  std::vector<char> saveState() const;
+  void loadState(const std::vector<char>& bytes);
+
   const SimState<D>& state() const { return state_; }
   SimState<D>& state() { return state_; }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/sim/sim_state.h"
 
@@ -29,6 +30,11 @@ class Stage {
   // Figures of the last run() for the report (e.g. solver iterations); the frame keeps the
   // largest value over its substeps.
   virtual std::map<std::string, double> diagnostics() const { return {}; }
+  // What the stage carries from one substep to the next (beyond SimState), for checkpoints:
+  // saveState appends it, loadState reads it back from p (advancing p; StateFormatError past
+  // end) once `state` is restored. A stage whose runs depend only on SimState keeps the defaults.
+  virtual void saveState(std::vector<char>&) const {}
+  virtual void loadState(const SimState<D>& /*state*/, const char*& /*p*/, const char* /*end*/) {}
 };
 
 }  // namespace bubblesim

@@ -9,6 +9,7 @@
 
 #include "core/scene/scene_error.h"
 #include "core/sim/simulation.h"
+#include "core/sim/state_bytes.h"
 #include "core/sim/time_step_limits.h"
 
 namespace bubblesim::cpu {
@@ -115,6 +116,47 @@ void PrescribedVelocity<D>::check(const Grid<D>& grid, double start, double dt) 
   checked_max_ = sampler_.fill(start + 0.5 * dt, checked_);
   checked_valid_ = true;
   ++samplings_;
+}
+
+template <int D>
+void PrescribedVelocity<D>::saveState(std::vector<char>& out) const {
+  using namespace state_bytes;
+  put<std::uint8_t>(out, checked_valid_ ? 1 : 0);
+  if (checked_valid_) {
+    put(out, checked_start_);
+    put(out, checked_dt_);
+    put(out, checked_max_);
+    for (int a = 0; a < D; ++a) putVector(out, checked_.component(a));
+  }
+  put<std::int32_t>(out, samplings_);
+  put<std::uint8_t>(out, have_last_ ? 1 : 0);
+  put(out, last_time_);
+  put(out, last_max_);
+  put(out, last_rate_);
+}
+
+template <int D>
+void PrescribedVelocity<D>::loadState(const SimState<D>& state, const char*& p, const char* end) {
+  using namespace state_bytes;
+  checked_valid_ = get<std::uint8_t>(p, end) != 0;
+  if (checked_valid_) {
+    checked_start_ = get<double>(p, end);
+    checked_dt_ = get<double>(p, end);
+    checked_max_ = get<double>(p, end);
+    checked_ = MacField<D>(state.grid);
+    for (int a = 0; a < D; ++a) {
+      std::vector<float> faces;
+      getVector(p, end, faces);
+      if (faces.size() != checked_.component(a).size())
+        throw StateFormatError("prescribed_velocity: planned sample does not fit the grid");
+      checked_.component(a) = std::move(faces);
+    }
+  }
+  samplings_ = get<std::int32_t>(p, end);
+  have_last_ = get<std::uint8_t>(p, end) != 0;
+  last_time_ = get<double>(p, end);
+  last_max_ = get<double>(p, end);
+  last_rate_ = get<double>(p, end);
 }
 
 template <int D>

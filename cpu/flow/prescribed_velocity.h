@@ -58,6 +58,10 @@ class PrescribedVelocity : public Stage<D> {
   std::map<std::string, double> diagnostics() const override {
     return {{"cells_per_substep", cells_per_substep_}, {"samplings", samplings_reported_}};
   }
+  // Checkpoints: the planned substep (its sample included) and the last midpoints, so a resumed
+  // run predicts and samples its substeps exactly as an uninterrupted one.
+  void saveState(std::vector<char>& out) const override;
+  void loadState(const SimState<D>& state, const char*& p, const char* end) override;
 
  private:
   double sampleSteady(const Grid<D>& grid) const;  // returns the largest |component|

@@ -5,6 +5,7 @@
 
 #include "core/flow/views_of.h"
 #include "core/sim/simulation.h"
+#include "core/sim/state_bytes.h"
 #include "core/sim/time_step_limits.h"
 #include "cpu/flow/face_density.h"
 
@@ -173,6 +174,18 @@ void Projection<D>::run(SimState<D>& state, double dt) {
       u[f] -= static_cast<float>(dt * w * (p_hi - p_lo - jump_[a][f]) / dx);
     }
   }
+}
+
+template <int D>
+void Projection<D>::saveState(std::vector<char>& out) const {
+  state_bytes::putVector(out, volume_error_integral_);
+  state_bytes::putVector(out, pressure_);
+}
+
+template <int D>
+void Projection<D>::loadState(const SimState<D>&, const char*& p, const char* end) {
+  state_bytes::getVector(p, end, volume_error_integral_);
+  state_bytes::getVector(p, end, pressure_);
 }
 
 template class Projection<2>;

@@ -27,6 +27,11 @@ class Projection : public Stage<D> {
     return {{"pressure_iterations", last_.iterations},
             {"pressure_residual", last_.relative_residual}};
   }
+  // Carried between substeps: the volume-control integral and the pressure (the next solve's
+  // initial guess, so a resumed run iterates exactly as an uninterrupted one).
+  void saveState(std::vector<char>& out) const override;
+  void loadState(const SimState<D>& state, const char*& p, const char* end) override;
+
   const PoissonResult& lastSolve() const { return last_; }
   const std::vector<double>& pressure() const { return pressure_; }
 

@@ -615,7 +615,11 @@ class GoodPaths(CliTestCase):
         self.assertFalse([n for n in names if n.startswith(".")],
                          "hidden temp files left: %s" % names)
         vdbs = [n for n in names if n.endswith(".vdb")]
-        self.assertEqual(set(names) - set(vdbs), {"report.json", "scene.resolved.json"})
+        self.assertEqual(set(names) - set(vdbs),
+                         {"report.json", "scene.resolved.json", "checkpoints"})
+        # The last complete frame is checkpointed before exiting 75.
+        self.assertEqual(os.listdir(os.path.join(out, "checkpoints")),
+                         ["ckpt.%04d.bin" % len(vdbs)])
         self.assertGreaterEqual(len(vdbs), 1)
         self.assertLess(len(vdbs), 2000, "the signal did not stop the run")
         self.assertEqual(vdbs, ["long.%04d.vdb" % f for f in range(1, len(vdbs) + 1)])
@@ -631,6 +635,157 @@ class GoodPaths(CliTestCase):
         self.assertEqual(len(report["frames"]), len(vdbs))
         for row, name in zip(report["frames"], vdbs):
             self.assertTrue(row["file"].endswith(name))
+
+
+class Checkpoints(CliTestCase):
+    """--checkpoint-every, --resume, --resume-from, --force (docs/batch.md "Checkpoint and
+    resume"): a run stopped and resumed writes the same frames, byte for byte, as one that was
+    not, on the same backend and thread count."""
+
+    TIMING = ("wall_s", "stages")  # the only report fields that may differ between runs
+
+    def scene(self, tracker, frames=6):
+        scene = tiny(**{"name": "ck", "time/frames": frames,
+                        "output/prefix": "ck"})
+        if tracker == "prescribed":  # kinematic, time-dependent: the stage plans its substeps
+            scene["velocity"] = {"prescribed": {"x": "0.5 + 2*t", "y": "0.3*sin(6*t)"}}
+        else:
+            scene["method"]["tracker"] = tracker
+        return self.write("ck_%s.json" % tracker, scene)
+
+    def run_ok(self, *args, code=OK):
+        proc = bubblesim("run", *args, "--threads", "2", "--backend", "cpu", timeout=120)
+        self.assertEqual(proc.returncode, code, "stdout:\n%s\nstderr:\n%s"
+                         % (proc.stdout, proc.stderr))
+        return proc
+
+    def rows(self, out):
+        with open(os.path.join(out, "report.json")) as f:
+            report = json.load(f)
+        rows = []
+        for row in report["frames"]:
+            row = {k: v for k, v in row.items() if k not in self.TIMING}
+            row["file"] = os.path.basename(row["file"]) if row["file"] else None
+            rows.append(row)
+        return report, rows
+
+    def assert_same_frames(self, reference, resumed, frames):
+        # Every OpenVDB file carries its own UUID: compare the grids, voxel by voxel, bit for bit
+        # (float32 values compared exactly), and the file metadata.
+        self.assertIsNotNone(vdb, "/usr/bin/python3 needs pyopenvdb for this test")
+
+        def content(path):
+            grids, meta = vdb.readAll(path)
+            voxels = {}
+            for g in grids:
+                voxels[g.name] = sorted((tuple(v["min"]), tuple(v["max"]), v["value"], v["active"])
+                                        for v in g.iterAllValues())
+                voxels[g.name + ".background"] = g.background
+            return voxels, dict(meta)
+
+        for f in range(1, frames + 1):
+            name = "ck.%04d.vdb" % f
+            self.assertTrue(content(os.path.join(reference, name)) ==
+                            content(os.path.join(resumed, name)),
+                            "%s differs after resuming" % name)
+        report_a, rows_a = self.rows(reference)
+        report_b, rows_b = self.rows(resumed)
+        self.assertEqual(report_b["status"], "complete")
+        self.assertEqual([r["frame"] for r in rows_b], list(range(1, frames + 1)))
+        self.assertEqual(rows_a, rows_b)
+
+    def test_resume_is_bit_identical(self):
+        for tracker in ("levelset", "mlsls", "prescribed"):
+            with self.subTest(tracker=tracker):
+                scene = self.scene(tracker)
+                full = os.path.join(self.tmp, "full_" + tracker)
+                self.run_ok(scene, "--out", full)
+                # Stopped after frame 5 (--frames), checkpoints after frames 2 and 4.
+                part = os.path.join(self.tmp, "part_" + tracker)
+                self.run_ok(scene, "--out", part, "--checkpoint-every", "2", "--frames", "1-5")
+                self.assertEqual(sorted(os.listdir(os.path.join(part, "checkpoints"))),
+                                 ["ckpt.0002.bin", "ckpt.0004.bin"])
+                proc = self.run_ok(scene, "--out", part, "--resume")
+                self.assertIn("resuming after frame 4", proc.stdout)
+                self.assertEqual(proc.stdout.count("\nframe "), 2, proc.stdout)  # 5 and 6
+                self.assert_same_frames(full, part, 6)
+                if tracker == "levelset":  # --resume-from picks an older one
+                    proc = self.run_ok(scene, "--out", part, "--resume-from", "2")
+                    self.assertIn("resuming after frame 2", proc.stdout)
+                    self.assert_same_frames(full, part, 6)
+
+    def test_sigterm_checkpoints_and_resume_is_bit_identical(self):
+        # Signalled during frame 2 (frames of 128² take a while): the state at the end of frame
+        # 1 is checkpointed, the partial frame 2 is dropped and simulated again on resume.
+        scene = self.write("sig.json", tiny(**{
+            "name": "ck", "domain/resolution": 96, "time/frames": 3, "output/prefix": "ck"}))
+        full = os.path.join(self.tmp, "full")
+        self.run_ok(scene, "--out", full)
+        out = os.path.join(self.tmp, "sig")
+        proc = subprocess.Popen(
+            [BINARY, "run", scene, "--out", out, "--threads", "2", "--backend", "cpu",
+             "--checkpoint-every", "5"],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            line = proc.stdout.readline()
+            while line and not line.startswith("frame"):
+                line = proc.stdout.readline()
+            proc.send_signal(signal.SIGTERM)
+            _, stderr = proc.communicate(timeout=60)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        self.assertEqual(proc.returncode, STOPPED, stderr)
+        names = os.listdir(os.path.join(out, "checkpoints"))
+        self.assertEqual(len(names), 1, names)
+        self.assertTrue(names[0].startswith("ckpt.000"), names)
+        resumed = self.run_ok(scene, "--out", out, "--resume")
+        self.assertIn("resuming after frame " + str(int(names[0][5:9])), resumed.stdout)
+        self.assert_same_frames(full, out, 3)
+
+    def test_damaged_checkpoints_are_skipped(self):
+        scene = self.scene("levelset")
+        out = os.path.join(self.tmp, "damaged")
+        self.run_ok(scene, "--out", out, "--checkpoint-every", "1", "--frames", "1-4",
+                    "--keep-checkpoints", "3")
+        folder = os.path.join(out, "checkpoints")
+        self.assertEqual(sorted(os.listdir(folder)),
+                         ["ckpt.0002.bin", "ckpt.0003.bin", "ckpt.0004.bin"])
+        newest = os.path.join(folder, "ckpt.0004.bin")
+        with open(newest, "r+b") as f:  # one payload byte flipped
+            f.seek(-10, os.SEEK_END)
+            byte = f.read(1)
+            f.seek(-10, os.SEEK_END)
+            f.write(bytes([byte[0] ^ 0xFF]))
+        with open(os.path.join(folder, "ckpt.0003.bin"), "r+b") as f:
+            f.truncate(100)
+        proc = self.run_ok(scene, "--out", out, "--resume")
+        self.assertIn("ckpt.0004.bin", proc.stderr)
+        self.assertIn("checksum", proc.stderr)
+        self.assertIn("ckpt.0003.bin", proc.stderr)
+        self.assertIn("truncated", proc.stderr)
+        self.assertIn("resuming after frame 2", proc.stdout)
+        full = os.path.join(self.tmp, "full")
+        self.run_ok(scene, "--out", full)
+        self.assert_same_frames(full, out, 6)
+        with open(newest, "wb") as f:
+            f.write(b"nonsense")
+        proc = self.run_ok(scene, "--out", out, "--resume-from", "4", code=NO_INPUT)
+        self.assertIn("bad magic", proc.stderr)
+
+    def test_changed_scene_is_refused_without_force(self):
+        scene = self.scene("levelset")
+        out = os.path.join(self.tmp, "changed")
+        self.run_ok(scene, "--out", out, "--checkpoint-every", "2", "--frames", "1-3")
+        proc = self.run_ok(scene, "--out", out, "--resume", "--set", "/phases/air/density=1.5",
+                           code=BAD_SCENE)
+        self.assertIn("ckpt.0002.bin", self.error_line(proc))
+        self.assertIn("--force", self.error_line(proc))
+        proc = self.run_ok(scene, "--out", out, "--resume", "--force",
+                           "--set", "/phases/air/density=1.5")
+        self.assertIn("--force", proc.stderr)
+        self.assertIn("resuming after frame 2", proc.stdout)
 
 
 class Batch(CliTestCase):

@@ -1,0 +1,142 @@
+#include "core/io/checkpoint.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <unistd.h>
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "core/io/atomic_file.h"
+#include "core/io/io_error.h"
+#include "core/sim/state_bytes.h"
+
+namespace bubblesim {
+namespace {
+
+constexpr char kMagic[4] = {'B', 'S', 'C', 'K'};
+
+std::uint64_t fnv1a64(const char* data, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+std::string checkpointFolder(const std::string& out) {
+  return out + "/checkpoints";
+}
+
+std::string checkpointPath(const std::string& out, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "ckpt.%04d.bin", frame);
+  return checkpointFolder(out) + "/" + name;
+}
+
+void writeCheckpoint(const std::string& path, const Checkpoint& c) {
+  using namespace state_bytes;
+  std::vector<char> bytes(kMagic, kMagic + 4);
+  put<std::uint32_t>(bytes, kCheckpointVersion);
+  putString(bytes, c.scene_hash);
+  put<std::int32_t>(bytes, c.frame);
+  put<std::uint64_t>(bytes, c.payload.size());
+  put<std::uint64_t>(bytes, fnv1a64(c.payload.data(), c.payload.size()));
+  bytes.insert(bytes.end(), c.payload.begin(), c.payload.end());
+
+  const std::string temporary = temporaryPathFor(path);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(path + ": cannot write checkpoint: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string reason = std::strerror(errno);
+      ::close(fd);
+      std::remove(temporary.c_str());
+      throw IoError(path + ": cannot write checkpoint (disk full?): " + reason);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw IoError(path + ": cannot write checkpoint: " + reason);
+  }
+  commitTemporary(temporary, path);
+  const auto slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash);
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {  // the rename itself durable; best effort
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+Checkpoint readCheckpoint(const std::string& path) {
+  using namespace state_bytes;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError("cannot be read: " + std::string(std::strerror(errno)));
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+  const char* p = bytes.data();
+  const char* end = p + bytes.size();
+  if (bytes.size() < 4 || !std::equal(kMagic, kMagic + 4, p))
+    throw CheckpointError("not a bubblesim checkpoint (bad magic)");
+  p += 4;
+  Checkpoint c;
+  try {
+    const auto version = get<std::uint32_t>(p, end);
+    if (version != kCheckpointVersion)
+      throw CheckpointError("format version " + std::to_string(version) + ", this build reads " +
+                            std::to_string(kCheckpointVersion));
+    c.scene_hash = getString(p, end);
+    c.frame = get<std::int32_t>(p, end);
+    const auto size = get<std::uint64_t>(p, end);
+    const auto checksum = get<std::uint64_t>(p, end);
+    if (size != static_cast<std::uint64_t>(end - p))
+      throw CheckpointError("truncated or padded: payload of " +
+                            std::to_string(static_cast<std::uint64_t>(end - p)) + " bytes, " +
+                            std::to_string(size) + " expected");
+    if (fnv1a64(p, static_cast<std::size_t>(size)) != checksum)
+      throw CheckpointError("checksum mismatch (damaged)");
+    c.payload.assign(p, end);
+  } catch (const StateFormatError&) {
+    throw CheckpointError("truncated header");
+  }
+  return c;
+}
+
+std::vector<std::pair<int, std::string>> listCheckpoints(const std::string& out) {
+  std::vector<std::pair<int, std::string>> found;
+  const std::string folder = checkpointFolder(out);
+  DIR* dir = ::opendir(folder.c_str());
+  if (!dir) return found;
+  while (const dirent* entry = ::readdir(dir)) {
+    const std::string name = entry->d_name;
+    int frame = 0;
+    char tail = 0;
+    if (name.size() > 9 && name.compare(0, 5, "ckpt.") == 0 &&
+        name.compare(name.size() - 4, 4, ".bin") == 0 &&
+        std::sscanf(name.c_str(), "ckpt.%d.bi%c", &frame, &tail) == 2 && tail == 'n')
+      found.emplace_back(frame, folder + "/" + name);
+  }
+  ::closedir(dir);
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a > b; });
+  return found;
+}
+
+void pruneCheckpoints(const std::string& out, int keep) {
+  const auto found = listCheckpoints(out);
+  for (std::size_t i = static_cast<std::size_t>(std::max(keep, 0)); i < found.size(); ++i)
+    std::remove(found[i].second.c_str());
+}
+
+}  // namespace bubblesim
