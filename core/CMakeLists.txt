@@ -54,6 +54,7 @@ add_library(bubblesim_io STATIC
   io/frame_writer.cpp
   io/run_report.cpp
   io/machine_info.cpp
+  io/process_memory.cpp
   io/vdb_info.cpp)
 target_compile_definitions(bubblesim_io PRIVATE BUBBLESIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bubblesim_io

@@ -48,7 +48,7 @@ class MgpcgSolverCuda : public PoissonSolver {
   // download: the kernels, plus the few-byte read-back of the CG scalars once per iteration.
   double lastSolveMilliseconds() const { return last_solve_ms_; }
   // Device memory this solver holds (hierarchy, CG vectors, reduction scratch).
-  std::size_t deviceBytes() const;
+  std::size_t deviceBytes() const override;
 
  private:
   struct Workspace;

@@ -1,6 +1,7 @@
 // \brief `bubblesim run`: load and check the scene, then (only then) create the output folder,
 // simulate frame by frame and write each frame, the report and the resolved scene atomically.
 #include <sys/stat.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "core/io/checkpoint.h"
 #include "core/io/frame_writer.h"
 #include "core/io/machine_info.h"
+#include "core/io/process_memory.h"
 #include "core/io/run_report.h"
 #include "core/regions/initial_interfaces.h"
 #include "core/regions/region_statistics.h"
@@ -189,7 +191,11 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
   state.interfaces = buildInitialInterfaces<D>(scene, grid);  // last scene check (overlaps)
   state.velocity = MacField<D>(grid);
   if (scene.velocity.initial) cpu::fillVelocity(*scene.velocity.initial, 0.0, state.velocity);
-  state.interface_curvature = MacField<D>(grid);
+  // Only a scene with surface tension plans the curvature stage and needs its face field.
+  const std::vector<PlannedStage> plan = planStages(scene);
+  if (std::any_of(plan.begin(), plan.end(),
+                  [](const PlannedStage& s) { return s.name == "interface_curvature"; }))
+    state.interface_curvature = MacField<D>(grid);
   const FrameSizeEstimate frame_size = estimateFrameSize(state.interfaces, scene.output, grid);
 
   // Nothing is created on disk before the scene has passed every check.
@@ -309,6 +315,11 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
       }
       record.regions.push_back(std::move(row));
     }
+    record.memory.host_resident = residentBytes();
+    record.memory.host_peak = peakResidentBytes();
+    record.memory.device = deviceBytesHeld(resources, backend);
+    record.memory.interfaces = interfaces.bytes();
+    for (const ParticleSet<D>& set : sim.state().particles) record.memory.particles += set.bytes();
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report.addFrame(record);
     report.write();

@@ -71,6 +71,15 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
   (void)gpu;
 }
 
+std::size_t deviceBytesHeld(const StageResources& resources, const Backend& backend) {
+  std::size_t bytes = resources.poisson ? resources.poisson->deviceBytes() : 0;
+#ifdef BUBBLESIM_HAVE_CUDA
+  if (backend.name == "cuda") bytes += cuda::defaultAdvectionWorkspace().deviceBytes();
+#endif
+  (void)backend;
+  return bytes;
+}
+
 template void addPlannedStages<2>(Simulation<2>&, const Scene&, const Backend&, StageResources&);
 template void addPlannedStages<3>(Simulation<3>&, const Scene&, const Backend&, StageResources&);
 

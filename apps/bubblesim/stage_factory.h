@@ -15,6 +15,9 @@ struct StageResources {
   std::unique_ptr<PoissonSolver> poisson;
 };
 
+// Device memory the stages hold now (CUDA Poisson solver and advection workspace); 0 on the CPU.
+std::size_t deviceBytesHeld(const StageResources& resources, const Backend& backend);
+
 template <int D>
 void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& backend,
                       StageResources& resources);

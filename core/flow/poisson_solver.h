@@ -18,6 +18,8 @@
 // from the double true residual, still drive it to the tolerance.
 #pragma once
 
+#include <cstddef>
+
 #include "core/flow/flow_views.h"
 
 namespace bubblesim {
@@ -45,6 +47,8 @@ class PoissonSolver {
   // shape.cellCount() values each for b and p.
   virtual PoissonResult solve(const PoissonProblem& problem, const float* b, double* p,
                               const PoissonSettings& settings) = 0;
+  // Device memory the solver holds (0 for host solvers).
+  virtual std::size_t deviceBytes() const { return 0; }
 };
 
 }  // namespace bubblesim

@@ -27,6 +27,11 @@ void RunReport::addFrame(const FrameRecord& r) {
     if (v.perimeter > 0) region["perimeter"] = v.perimeter;
     row["regions"].push_back(std::move(region));
   }
+  row["memory"] = {{"host_resident_bytes", r.memory.host_resident},
+                   {"host_peak_bytes", r.memory.host_peak},
+                   {"device_bytes", r.memory.device},
+                   {"interface_bytes", r.memory.interfaces},
+                   {"particle_bytes", r.memory.particles}};
   row["file"] = r.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.file);
   row["bytes"] = r.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.bytes);
   frames_.push_back(std::move(row));

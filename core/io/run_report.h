@@ -1,5 +1,6 @@
 // \brief report.json in the output folder: the scene, the machine, one row per frame (time,
-// wall seconds, substeps, binding dt limit, seconds per stage, region volumes, file and its bytes)
+// wall seconds, substeps, binding dt limit, seconds per stage, region volumes, memory, file and
+// its bytes)
 // and the output size (estimated and actual bytes per frame). Rewritten
 // atomically after every frame so a reader always sees a complete document.
 #pragma once
@@ -23,6 +24,17 @@ struct RegionVolume {
   double perimeter = 0.0;             // 2D only; omitted when 0
 };
 
+// Memory at the end of a frame, bytes: the process (resident now and peak so far), the device
+// buffers the stages hold, and the two tracker representations (level sets and
+// particles), which scale with interface cells and particle count, not regions × domain.
+struct FrameMemory {
+  std::uint64_t host_resident = 0;
+  std::uint64_t host_peak = 0;
+  std::uint64_t device = 0;
+  std::uint64_t interfaces = 0;  // regional level sets, χ_G and φ_G
+  std::uint64_t particles = 0;
+};
+
 struct FrameRecord {
   int frame = 0;
   double time = 0.0;
@@ -32,6 +44,7 @@ struct FrameRecord {
   std::map<std::string, double> stages;
   std::map<std::string, double> diagnostics;  // e.g. "projection.pressure_iterations"
   std::vector<RegionVolume> regions;
+  FrameMemory memory;
   std::string file;         // empty when the frame was simulated but not written (--frames)
   std::uint64_t bytes = 0;  // size of `file`
 };

@@ -57,7 +57,9 @@ TINY = {
 }
 
 FRAME_KEYS = {"frame", "time", "wall_s", "substeps", "dt_limit", "stages", "diagnostics", "regions",
-              "file", "bytes"}
+              "memory", "file", "bytes"}
+MEMORY_KEYS = {"host_resident_bytes", "host_peak_bytes", "device_bytes", "interface_bytes",
+               "particle_bytes"}
 
 # The batch variables bubblesim reads; the tests set them explicitly, never inherit them.
 SLURM_VARIABLES = ("SLURM_ARRAY_TASK_ID", "SLURM_CPUS_PER_TASK")
@@ -468,6 +470,14 @@ class GoodPaths(CliTestCase):
             self.assertAlmostEqual(row["time"], row["frame"] / 24.0, places=12)
             self.assertGreaterEqual(row["substeps"], 1)
             self.assertEqual([r["name"] for r in row["regions"]], ["pool", "bub"])
+            memory = row["memory"]
+            self.assertEqual(set(memory), MEMORY_KEYS)
+            self.assertGreater(memory["host_peak_bytes"], 1 << 20)  # at least the binary itself
+            self.assertGreaterEqual(memory["host_peak_bytes"], memory["host_resident_bytes"])
+            self.assertEqual(memory["device_bytes"], 0)  # --backend cpu
+            self.assertEqual(memory["particle_bytes"], 0)  # levelset tracker: no particles
+            # Regional level sets over bounding boxes, plus chi_G and phi_G: 16x16 cells, 4 B each.
+            self.assertGreater(memory["interface_bytes"], 2 * 16 * 16 * 4)
         self.assertIsNone(frames[0]["file"])
         self.assertTrue(frames[1]["file"].endswith("tinyp.0002.vdb"))
         self.assertTrue(frames[2]["file"].endswith("tinyp.0003.vdb"))
@@ -494,6 +504,26 @@ class GoodPaths(CliTestCase):
         self.assertEqual(proc.returncode, OK, proc.stderr)
         with open(os.path.join(out, "report.json")) as f:
             return proc, json.load(f)
+
+    def test_optional_stages_cost_nothing_when_not_needed(self):
+        """Model only what a scene requires (issue #5): without viscosity or surface tension the
+        viscosity and curvature stages are never built, so they have no time in the report."""
+        lean = tiny(name="lean")
+        full = tiny(name="full", surface_tension=0.07,
+                    phases={"water": {"kind": "liquid", "density": 1000, "viscosity": 1e-3},
+                            "air": {"kind": "gas", "density": 1.2, "viscosity": 1.8e-5}})
+        proc, report = self.run_report(lean, "--frames", "1")
+        self.assertIn("stages: advect_interfaces redistance advect_velocity projection\n",
+                      proc.stdout)
+        self.assertEqual(set(report["frames"][0]["stages"]),
+                         {"advect_interfaces", "redistance", "advect_velocity", "projection"})
+        self.assertFalse([k for k in report["frames"][0]["diagnostics"]
+                          if k.startswith("viscosity.")])
+        proc, report = self.run_report(full, "--frames", "1")
+        self.assertEqual(set(report["frames"][0]["stages"]),
+                         {"advect_interfaces", "redistance", "interface_curvature",
+                          "advect_velocity", "viscosity", "projection"})
+        self.assertIn("viscosity.iterations", report["frames"][0]["diagnostics"])
 
     def test_prescribed_velocity_runs_only_the_tracker(self):
         scene = tiny(name="kinematic", velocity={"prescribed": {"x": "2 + 0*t", "y": "0"}},
@@ -642,7 +672,9 @@ class Checkpoints(CliTestCase):
     resume"): a run stopped and resumed writes the same frames, byte for byte, as one that was
     not, on the same backend and thread count."""
 
-    TIMING = ("wall_s", "stages")  # the only report fields that may differ between runs
+    # The only report fields that may differ between runs: measurements of the process (memory
+    # follows allocator history: vector capacities, pages touched), not of the simulation.
+    TIMING = ("wall_s", "stages", "memory")
 
     def scene(self, tracker, frames=6):
         scene = tiny(**{"name": "ck", "time/frames": frames,
