@@ -18,6 +18,7 @@ set_target_properties(bubblesim_muparser PROPERTIES
 add_library(bubblesim_scene STATIC
   scene/json_object.cpp
   scene/scene.cpp
+  scene/quality_preset.cpp
   scene/scene_parser.cpp
   scene/scene_source.cpp
   scene/sweep.cpp

@@ -113,6 +113,7 @@ struct Scene {
   OutputSpec output;
   MethodSpec method;
   std::uint64_t seed = 1;
+  std::string quality = "production";  // the preset that filled the method/time defaults
 
   nlohmann::json resolved;  // the scene with every default filled in
   std::string hash;         // 16 hex digits of FNV-1a over resolved.dump()

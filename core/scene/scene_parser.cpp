@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/scene/json_object.h"
+#include "core/scene/quality_preset.h"
 #include "core/scene/scene_error.h"
 #include "core/scene/velocity_expression.h"
 
@@ -311,6 +312,9 @@ Scene parseScene(json document, const std::string& name) {
   if (scene.dimension != 2 && scene.dimension != 3)
     throw SceneError("/dimension", "must be 2 or 3 (got " + std::to_string(scene.dimension) + ")");
   const int d = scene.dimension;
+  // Before any method or time key is read: the preset fills the keys the scene leaves out.
+  scene.quality = root.choice("quality", qualityPresetNames(), qualityPresetNames().front());
+  applyQualityPreset(scene.quality, d, document);
   scene.name = root.string("name", name);
   requirePortableName(scene.name, "/name");
   scene.seed = static_cast<std::uint64_t>(requireAtLeast(root.integer("seed", 1), 0, "/seed"));

@@ -198,4 +198,44 @@ TEST(TestSceneParser, HugeResolutionsAreRangeErrors) {
   EXPECT_NE(errorText(doc).find("more than 1e9 cells along y"), std::string::npos);
 }
 
+TEST(TestSceneParser, QualityPresetFillsOnlyMissingKeys) {
+  const Scene plain = parseScene(bubbleScene2D(), "t");
+  EXPECT_EQ(plain.quality, "production");
+  EXPECT_EQ(plain.resolved.at("quality"), "production");
+  json doc = bubbleScene2D();
+  doc["quality"] = "production";
+  EXPECT_EQ(parseScene(doc, "t").hash, plain.hash);  // the default, spelled out
+
+  doc["quality"] = "preview";
+  const Scene preview = parseScene(doc, "t");
+  EXPECT_EQ(preview.method.advection, AdvectionKind::kSemiLagrangian);
+  EXPECT_DOUBLE_EQ(preview.method.pressure_tolerance, 1e-4);
+  EXPECT_DOUBLE_EQ(preview.time.cfl, 2.0);
+  EXPECT_EQ(preview.method.particles_per_cell, 4);  // half of n_seed = 8 in 2D
+
+  doc["quality"] = "validation";
+  doc["time"] = {{"cfl", 0.25}};  // a key given by the scene wins over the preset
+  const Scene validation = parseScene(doc, "t");
+  EXPECT_DOUBLE_EQ(validation.time.cfl, 0.25);
+  EXPECT_DOUBLE_EQ(validation.method.pressure_tolerance, 1e-8);
+  EXPECT_EQ(validation.method.advection, AdvectionKind::kMacCormack);
+  EXPECT_EQ(validation.resolved.at("time").at("cfl"), 0.25);
+
+  json three = testing::bathScene3D();
+  three["quality"] = "preview";
+  EXPECT_EQ(parseScene(three, "t").method.particles_per_cell, 8);  // half of 16 in 3D
+}
+
+TEST(TestSceneParser, QualityPresetErrorsNameTheirPointer) {
+  json doc = bubbleScene2D();
+  doc["quality"] = "previw";
+  EXPECT_EQ(errorPointer(doc), "/quality");
+  EXPECT_NE(errorText(doc).find("did you mean \"preview\""), std::string::npos);
+  doc["quality"] = 3;
+  EXPECT_EQ(errorPointer(doc), "/quality");
+  doc["quality"] = "preview";
+  doc["method"] = "fast";  // not an object: the preset leaves it, the parser names it
+  EXPECT_EQ(errorPointer(doc), "/method");
+}
+
 }  // namespace bubblesim

@@ -1,0 +1,68 @@
+#include "core/scene/quality_preset.h"
+
+#include <map>
+#include <stdexcept>
+
+namespace bubblesim {
+namespace {
+
+using json = nlohmann::json;
+
+struct PresetValue {
+  const char* pointer;
+  json in_2d;
+  json in_3d;
+};
+
+// "production" is the parser's own defaults (nothing to fill). The other two move along the
+// front measured by tools/study_accuracy_speed.py; docs/accuracy-speed.md gives the numbers.
+const std::map<std::string, std::vector<PresetValue>>& presets() {
+  static const std::map<std::string, std::vector<PresetValue>> table = {
+      {"production", {}},
+      {"preview",
+       {{"/method/advection", "semi_lagrangian", "semi_lagrangian"},
+        {"/method/pressure/tolerance", 1e-4, 1e-4},
+        {"/method/mlsls/particles_per_cell", 4, 8},  // half of n_seed (METHOD.md §3)
+        {"/time/cfl", 2.0, 2.0}}},
+      {"validation",
+       {{"/method/advection", "maccormack", "maccormack"},
+        {"/method/pressure/tolerance", 1e-8, 1e-8},
+        {"/time/cfl", 0.5, 0.5}}},
+  };
+  return table;
+}
+
+// Creates the objects above `pointer` where missing; false if one of them is not an object.
+bool makeParents(json& document, const json::json_pointer& pointer) {
+  if (pointer.empty()) return false;
+  json* node = &document;
+  const json::json_pointer parent = pointer.parent_pointer();
+  std::vector<std::string> keys;
+  for (json::json_pointer p = parent; !p.empty(); p = p.parent_pointer()) keys.push_back(p.back());
+  for (auto it = keys.rbegin(); it != keys.rend(); ++it) {
+    if (!node->is_object()) return false;
+    json& child = (*node)[*it];
+    if (child.is_null()) child = json::object();
+    node = &child;
+  }
+  return node->is_object();
+}
+
+}  // namespace
+
+const std::vector<std::string>& qualityPresetNames() {
+  static const std::vector<std::string> names = {"production", "preview", "validation"};
+  return names;
+}
+
+void applyQualityPreset(const std::string& quality, int dimension, json& document) {
+  const auto preset = presets().find(quality);
+  if (preset == presets().end()) throw std::invalid_argument("unknown quality preset " + quality);
+  for (const PresetValue& v : preset->second) {
+    const json::json_pointer pointer(v.pointer);
+    if (!makeParents(document, pointer) || document.contains(pointer)) continue;
+    document[pointer] = dimension == 2 ? v.in_2d : v.in_3d;
+  }
+}
+
+}  // namespace bubblesim
