@@ -81,6 +81,4 @@ if(BUBBLESIM_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(BUBBLESIM_BENCH)
-  add_subdirectory(tools)
-endif()
+add_subdirectory(tools)  # the study tools; the benchmarks only with BUBBLESIM_BENCH

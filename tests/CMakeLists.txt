@@ -31,9 +31,12 @@ gtest_discover_tests(bubblesim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEO
 
 # Small variants of the validation cases (REFERENCES.md); full sizes run in tools/ studies.
 add_executable(bubblesim_validation_tests
-  validation/test_static_bubble.cpp)
+  validation/test_static_bubble.cpp
+  validation/test_curvature_circle.cpp)
 target_link_libraries(bubblesim_validation_tests PRIVATE bubblesim_cpu bubblesim_core
                                                          GTest::gtest_main bubblesim_warnings)
+target_compile_definitions(bubblesim_validation_tests PRIVATE
+  BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bubblesim_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 
 set(BUBBLESIM_PYTHON /usr/bin/python3)

@@ -1,0 +1,76 @@
+// Curvature of a circle (REFERENCES.md §3, the seed's appendix E, issue #4): the CI variant of
+// tools/study_curvature.py at R/Δx = 8, the first cases of the study's sweep. The MLS curvature
+// the product uses (particles seeded as a run seeds them) misses the issue's target (max
+// relative error ≤ 1e-2: the study measures 1.17e-2 over 20 cases), so its bounds guard the
+// measured level; the fit's own error (particles on the exact circle) meets the target.
+// A broken fit (linear fallback: κ = 0; wrong weights or frame) fails by an order of magnitude.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "tools/curvature_circle.h"
+
+namespace bubblesim {
+namespace {
+
+struct Errors {
+  double mean = 0, max = 0, std = 0;  // of the relative error |κ − 1/R|·R
+};
+
+Errors errors(const std::vector<study::FaceCurvature>& faces) {
+  Errors e;
+  double squares = 0;
+  for (const study::FaceCurvature& f : faces) {
+    e.mean += f.relError() / static_cast<double>(faces.size());
+    squares += f.relError() * f.relError() / static_cast<double>(faces.size());
+    e.max = std::max(e.max, f.relError());
+  }
+  e.std = std::sqrt(std::max(0.0, squares - e.mean * e.mean));
+  return e;
+}
+
+struct Measured {
+  std::vector<study::FaceCurvature> levelset, seeded, exact;
+};
+
+Measured measureAtEight(int cases) {
+  std::ifstream in(BUBBLESIM_SOURCE_DIR "/configs/validation/curvature_circle.json");
+  const nlohmann::json base = nlohmann::json::parse(in);
+  Measured m;
+  for (int k = 0; k < cases; ++k) {
+    study::CircleCase c = study::randomCircleCase(base.value("seed", 1u), 8.0, k, 2);
+    const study::CircleCurvatures seeded = study::measureCircle<2>(study::circleScene(base, c), c);
+    c.exact_particles = true;
+    const study::CircleCurvatures exact = study::measureCircle<2>(study::circleScene(base, c), c);
+    m.levelset.insert(m.levelset.end(), seeded.levelset.begin(), seeded.levelset.end());
+    m.seeded.insert(m.seeded.end(), seeded.mlsls.begin(), seeded.mlsls.end());
+    m.exact.insert(m.exact.end(), exact.mlsls.begin(), exact.mlsls.end());
+  }
+  return m;
+}
+
+TEST(TestCurvatureCircle, MlsCurvatureAtEightCellsPerRadius) {
+  const Measured m = measureAtEight(5);
+  const Errors ls = errors(m.levelset), seeded = errors(m.seeded), exact = errors(m.exact);
+  std::printf(
+      "R/dx = 8, %zu faces: levelset mean %.3e max %.3e; mlsls seeded mean %.3e max %.3e; "
+      "mlsls exact particles mean %.3e max %.3e std %.3e\n",
+      m.levelset.size(), ls.mean, ls.max, seeded.mean, seeded.max, exact.mean, exact.max,
+      exact.std);
+  ASSERT_GT(m.seeded.size(), 250u);  // ≈ 8 R/Δx interface faces per case
+  // The fit's own error (particles on the circle): the quadratic's truncation bias
+  // (6/13)(Δx/R)² ≈ 7.2e-3, orientation-free (study: std 4.4e-4). Issue #4 target: max ≤ 1e-2.
+  EXPECT_LE(exact.max, 1e-2);
+  EXPECT_LT(exact.std, 1e-3);
+  // The product's MLS curvature: a regression guard at the measured level (study, 20 cases:
+  // mean 6.9e-3, max 1.17e-2), not the target (docs/validation.md reports the gap).
+  EXPECT_LT(seeded.mean, 8e-3);
+  EXPECT_LT(seeded.max, 1.4e-2);
+  // The level-set baseline on the exact signed distance (study: mean 2.2e-3, max 5.1e-3).
+  EXPECT_LT(ls.max, 6e-3);
+}
+
+}  // namespace
+}  // namespace bubblesim
