@@ -9,6 +9,7 @@
 // ±2/R (3D), + where the high-side cell is the bubble.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -109,6 +110,8 @@ std::vector<FaceCurvature> faceCurvatures(const SimState<D>& state, const Vec<D>
 
 struct CircleCurvatures {
   std::vector<FaceCurvature> levelset, mlsls;
+  double position_error = 0;  // max |‖x − c‖ − R| / Δx of the particles the MLS fits use
+  double normal_error = 0;    // max angle (radians) between their normals and the exact ones
 };
 
 // Both trackers' interface-face curvature on the same circle: level set by central differences
@@ -142,6 +145,14 @@ CircleCurvatures measureCircle(const Scene& scene, const CircleCase& c) {
     cpu::ParticleToGrid<D>(settings).run(state, 0.0);
     cpu::GridToParticle<D>(settings).run(state, 0.0);
   }
+  for (const ParticleSet<D>& set : state.particles)
+    for (std::size_t p = 0; p < set.size(); ++p) {
+      const Vec<D> d = set.position[p] - centre;
+      out.position_error =
+          std::max(out.position_error, std::abs(d.norm() - radius) / state.grid.dx());
+      const double cosine = std::abs(set.normal[p].normalized().dot(d.normalized()));
+      out.normal_error = std::max(out.normal_error, std::acos(std::min(1.0, cosine)));
+    }
   cpu::MlsCurvature<D>(settings).run(state, 0.0);
   out.mlsls = faceCurvatures(state, centre, radius, bubble);
   return out;

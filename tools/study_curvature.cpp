@@ -13,7 +13,8 @@
 // normals (appendix E's sampling; separates the fit's error from the seeding's).
 //
 // CSV: tracker,dimension,R_over_dx,offset,axis,angle_deg,kappa,exact,rel_error, one row per
-// interface face; a summary per tracker and R/Δx on stdout.
+// interface face; on stdout a summary per tracker and R/Δx, and the particles' largest distance
+// from the circle and normal error (over all cases, when the curvature is measured).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
   std::printf("%-8s %8s %6s %11s %11s %11s\n", "tracker", "R/dx", "faces", "mean", "max", "std");
   for (std::size_t r = 0; r < options.ratios.size(); ++r) {
     Summary summary[2];
+    double position_error = 0, normal_error = 0;
     for (int k = 0; k < options.offsets; ++k) {
       study::CircleCase c = study::randomCircleCase(seed, options.ratios[r], k, options.dimension);
       c.cycles = options.cycles;
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
       const Scene scene = study::circleScene(base, c);
       const study::CircleCurvatures m =
           c.dimension == 2 ? study::measureCircle<2>(scene, c) : study::measureCircle<3>(scene, c);
+      position_error = std::max(position_error, m.position_error);
+      normal_error = std::max(normal_error, m.normal_error);
       int t = 0;
       for (const auto* faces : {&m.levelset, &m.mlsls}) {
         const char* tracker = t == 0 ? "levelset" : "mlsls";
@@ -132,6 +136,8 @@ int main(int argc, char** argv) {
       std::printf("%-8s %8g %6zu %11.4e %11.4e %11.4e\n", t == 0 ? "levelset" : "mlsls",
                   options.ratios[r], summary[t].faces, summary[t].mean(), summary[t].max,
                   summary[t].stddev());
+    std::printf("particles %g max_position_error_dx %.4e max_normal_error_rad %.4e\n",
+                options.ratios[r], position_error, normal_error);
     std::fflush(stdout);
   }
   if (!options.out.empty()) {

@@ -61,14 +61,19 @@ def run_variant(binary, variant, dimension, ratios, offsets, args, faces_dir):
                          "offset": int(r["offset"]), "angle": float(r["angle_deg"]),
                          "signed": (float(r["kappa"]) - float(r["exact"])) / float(r["exact"]),
                          "error": float(r["rel_error"])})
+    particles = {}  # (dimension, variant, R/dx): (max |r - R|/dx, max normal error in rad)
+    for line in done.stdout.splitlines():
+        if line.startswith("particles "):
+            f = line.split()
+            particles[(dimension, variant, float(f[1]))] = (float(f[3]), float(f[5]))
     shown = [os.path.relpath(c, ROOT) if os.path.isabs(c) and c.startswith(ROOT) else c
              for c in command]
     if not args.faces:
         shown[shown.index("--out") + 1] = f"TMP/{name}"
-    return rows, time.monotonic() - start, " ".join(shown)
+    return rows, particles, time.monotonic() - start, " ".join(shown)
 
 
-def summarise(rows):
+def summarise(rows, particles):
     """Per (dimension, tracker, variant, R/dx): faces, mean, rms, max, std of |error|, mean signed error,
     and the orientation contrast: mean |error| within 15 deg of a diagonal over that within
     15 deg of an axis."""
@@ -81,8 +86,11 @@ def summarise(rows):
         s = np.array([r["signed"] for r in g])
         fold = np.array([abs((r["angle"] % 90.0) - 45.0) for r in g])  # 0 diagonal, 45 axis
         diagonal, axis = e[fold < 15].mean(), e[fold > 30].mean()
+        position, normal = particles.get((dimension, variant, ratio), (None, None))
         out.append({"dimension": dimension, "tracker": tracker, "variant": variant,
                     "R_over_dx": ratio, "faces": len(g),
+                    "particle_position_error_dx": position if tracker == "mlsls" else None,
+                    "particle_normal_error_rad": normal if tracker == "mlsls" else None,
                     "mean": e.mean(), "rms": math.sqrt((e * e).mean()), "max": e.max(),
                     "std": e.std(), "bias": s.mean(), "diagonal_over_axis": diagonal / axis})
     return out
@@ -152,13 +160,14 @@ def targets(summary):
 
 def write_outputs(summary, args, commands, machine):
     keys = ["dimension", "tracker", "variant", "R_over_dx", "faces", "mean", "rms", "max", "std",
-            "bias", "diagonal_over_axis"]
+            "bias", "diagonal_over_axis", "particle_position_error_dx",
+            "particle_normal_error_rad"]
     with open(os.path.join(args.out, "curvature_circle.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for s in summary:
-            w.writerow({k: f"{s[k]:.4e}" if isinstance(s[k], float) and k != "R_over_dx"
-                        else f"{s[k]:g}" if k == "R_over_dx" else s[k] for k in keys})
+            w.writerow({k: "" if s[k] is None else f"{s[k]:g}" if k == "R_over_dx"
+                        else f"{s[k]:.4e}" if isinstance(s[k], float) else s[k] for k in keys})
     extra = "".join(f" --{k.replace('_', '-')} {getattr(args, k)}"
                     for k in ("ratios", "offsets", "ratios_3d", "offsets_3d", "seed")
                     if getattr(args, k) is not None)
@@ -176,6 +185,20 @@ def write_outputs(summary, args, commands, machine):
     lines += table(summary, 2)
     lines += ["", "Targets (issue #4), for the product's MLS curvature (`mlsls`, seeded):", ""]
     lines += targets(summary)
+    lines += ["", "The particles the MLS fits use (largest over all cases): distance from the "
+              "circle |‖x − c‖ − R|/Δx and angle of the normal from the exact one (radians); "
+              "exact: 0 by construction.", "",
+              "| R/Δx | seeded: position | normal | cycled: position | normal |",
+              "|---|---|---|---|---|"]
+    for s in summary:
+        if (s["dimension"], s["tracker"], s["variant"]) == (2, "mlsls", "seeded"):
+            c = next((t for t in summary if (t["dimension"], t["variant"], t["R_over_dx"])
+                      == (2, "cycled", s["R_over_dx"])), None)
+            cells = [f"{s['particle_position_error_dx']:.2e}",
+                     f"{s['particle_normal_error_rad']:.2e}"]
+            cells += ([f"{c['particle_position_error_dx']:.2e}",
+                       f"{c['particle_normal_error_rad']:.2e}"] if c else ["", ""])
+            lines.append(f"| {s['R_over_dx']:g} | " + " | ".join(cells) + " |")
     if any(s["dimension"] == 3 for s in summary):
         lines += ["", f"## Sphere (3D, κ_exact = 2/R: the stages' sum of principal curvatures, "
                   f"{args.offsets_3d} cases per R/Δx)", ""]
@@ -257,13 +280,14 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         faces_dir = args.faces or tmp
         os.makedirs(faces_dir, exist_ok=True)
-        rows, commands = [], []
+        rows, particles, commands = [], {}, []
         for dimension, variant, ratios, offsets in runs:
-            r, seconds, command = run_variant(args.binary, variant, dimension, ratios, offsets,
-                                              args, faces_dir)
+            r, p, seconds, command = run_variant(args.binary, variant, dimension, ratios,
+                                                 offsets, args, faces_dir)
             rows += r
+            particles.update(p)
             commands.append((command, seconds))
-    summary = summarise(rows)
+    summary = summarise(rows, particles)
     write_outputs(summary, args, commands,
                   args.machine or f"{os.cpu_count()}-core {platform.machine()}, CPU")
     plot(rows, summary, args)
