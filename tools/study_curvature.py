@@ -163,7 +163,7 @@ def write_outputs(summary, args, commands, machine):
             "bias", "diagonal_over_axis", "particle_position_error_dx",
             "particle_normal_error_rad"]
     with open(os.path.join(args.out, "curvature_circle.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
+        w = csv.DictWriter(f, fieldnames=keys, lineterminator="\n")
         w.writeheader()
         for s in summary:
             w.writerow({k: "" if s[k] is None else f"{s[k]:g}" if k == "R_over_dx"
