@@ -30,6 +30,7 @@
 #include "core/sim/simulation.h"
 #include "core/sim/stage_plan.h"
 #include "core/sim/state_bytes.h"
+#include "core/sim/time_step_limits.h"
 #include "cpu/flow/prescribed_velocity.h"
 
 namespace bubblesim {
@@ -347,6 +348,7 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
 int runScene(const Scene& scene, const RunOptions& options, const RunContext& context,
              const ThreadLimit& threads) {
   requireAvailableStages(scene);
+  requireFeasibleSubsteps(scene);
   const FrameRange range = parseFrames(options.frames, scene.time.frames);
   const Backend backend = resolveBackend(options.backend);
   requireHostMemory(scene, maxMemoryBytes(options.max_memory));

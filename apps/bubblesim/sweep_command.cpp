@@ -15,6 +15,7 @@
 #include "core/scene/scene_error.h"
 #include "core/sim/memory_estimate.h"
 #include "core/sim/stage_plan.h"
+#include "core/sim/time_step_limits.h"
 
 namespace bubblesim {
 namespace {
@@ -29,6 +30,7 @@ VariantRow checkVariant(const SweepPlan& plan, std::size_t index, double max_mem
   try {
     VariantRow row{variantScene(plan, index)};
     requireAvailableStages(row.scene);
+    requireFeasibleSubsteps(row.scene);
     requireHostMemory(row.scene, max_memory);
     row.host_bytes = estimateHostBytes(row.scene);
     row.frame_bytes = estimateOutputFrame(row.scene).bytes;

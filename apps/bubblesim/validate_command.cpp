@@ -8,6 +8,7 @@
 #include "apps/bubblesim/scene_summary.h"
 #include "core/sim/memory_estimate.h"
 #include "core/sim/stage_plan.h"
+#include "core/sim/time_step_limits.h"
 
 namespace bubblesim {
 
@@ -16,6 +17,7 @@ int validateCommand(const ValidateOptions& options) {
   const SceneInput& input = options.scene;
   const Scene scene = loadScene(input);
   requireAvailableStages(scene);
+  requireFeasibleSubsteps(scene);
   requireHostMemory(scene, max_memory);
   std::ostringstream summary;  // printed only once every check has passed
   printSceneSummary(scene, summary, max_memory);

@@ -25,7 +25,7 @@ std::vector<std::string> Simulation<D>::stageNames() const {
 template <int D>
 TimeStepLimit Simulation<D>::tightestLimit() const {
   TimeStepLimit best =
-      advectiveLimit(scene_.time.cfl, state_.grid.dx(), state_.velocity.maxAbsComponent());
+      advectiveLimit(scene_.time.cfl, state_.grid.dx(), speedBound(state_.velocity));
   for (const auto& s : stages_) {
     const TimeStepLimit l = s->limit(state_);
     if (l.dt < best.dt) best = l;
@@ -72,7 +72,7 @@ FrameStats Simulation<D>::advanceFrame(const std::atomic<bool>* stop) {
       std::ostringstream msg;
       msg << "frame " << stats.frame << ": the " << limit.name << " limit (dt = " << limit.dt
           << " s) needs more than /time/max_substeps = " << scene_.time.max_substeps
-          << " substeps per frame; raise /time/max_substeps or lower /time/fps";
+          << " substeps per frame; raise /time/max_substeps or /time/fps (shorter frames)";
       throw NumericalError(msg.str());
     }
     const double dt = std::min(limit.dt, remaining);

@@ -1,8 +1,11 @@
 #include "core/sim/time_step_limits.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/regions/region_table.h"
+#include "core/scene/scene.h"
+#include "core/scene/scene_error.h"
 
 namespace bubblesim {
 
@@ -31,6 +34,22 @@ TimeStepLimit capillaryLimit(const RegionTable& table, double surface_tension, d
       }
     }
   return limit;
+}
+
+void requireFeasibleSubsteps(const Scene& scene) {
+  if (scene.velocity.prescribed) return;  // a kinematic scene runs no surface tension
+  const TimeStepLimit capillary =
+      capillaryLimit(RegionTable(scene), scene.surface_tension, scene.domain.dx);
+  const double frame_dt = 1.0 / scene.time.fps;
+  const double needed = std::ceil(frame_dt / capillary.dt * (1 - 1e-9));
+  if (needed <= scene.time.max_substeps) return;
+  std::ostringstream msg;
+  msg << "the capillary limit (dt = " << capillary.dt << " s at surface_tension "
+      << scene.surface_tension << ", dx " << scene.domain.dx << ") needs " << needed
+      << " substeps per frame of 1/fps = " << frame_dt << " s; raise /time/max_substeps to "
+      << needed << ", or raise /time/fps to "
+      << frame_dt / capillary.dt * scene.time.fps / scene.time.max_substeps << " or more";
+  throw SceneError("/time/max_substeps", msg.str());
 }
 
 }  // namespace bubblesim

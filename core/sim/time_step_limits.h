@@ -3,6 +3,10 @@
 // with k = 2 on gas-gas interfaces (a film has two surfaces, METHOD.md §1).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
+#include "core/grid/mac_field.h"
 #include "core/sim/stage.h"
 
 namespace bubblesim {
@@ -13,8 +17,27 @@ class RegionTable;
 // dt <= cfl·dx / max|u|; unlimited for a fluid at rest.
 TimeStepLimit advectiveLimit(double cfl, double dx, double max_speed);
 
+// An upper bound of max|u| over the domain from the faces: sqrt(Σ_a max|u_a|²). The largest
+// component alone lets a diagonal flow move √D·cfl cells per substep — 2.8 cells at cfl = 2 in
+// 2D, past the r_N/2 = 2 cells particles may travel (METHOD.md §4).
+template <int D>
+double speedBound(const MacField<D>& u) {
+  double sum = 0.0;
+  for (int a = 0; a < D; ++a) {
+    double m = 0.0;
+    for (float v : u.component(a)) m = std::max(m, static_cast<double>(std::abs(v)));
+    sum += m * m;
+  }
+  return std::sqrt(sum);
+}
+
 // dt <= sqrt((ρ_a + ρ_b) dx³ / (4π k γ)) over the pairs of regions that can share an interface;
 // unlimited when γ = 0 or the scene has one region.
 TimeStepLimit capillaryLimit(const RegionTable& table, double surface_tension, double dx);
+
+// Before a run: a scene whose capillary limit alone needs more than /time/max_substeps
+// substeps per frame cannot finish its first frame. Throws SceneError at /time/max_substeps
+// naming the substeps needed and what to change.
+void requireFeasibleSubsteps(const Scene& scene);
 
 }  // namespace bubblesim

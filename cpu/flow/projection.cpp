@@ -24,7 +24,7 @@ TimeStepLimit Projection<D>::limit(const SimState<D>& state) const {
   for (int a = 0; a < D; ++a) g2 += scene_.gravity[a] * scene_.gravity[a];
   const double dx = state.grid.dx();
   const TimeStepLimit advective = advectiveLimit(
-      scene_.time.cfl, dx, state.velocity.maxAbsComponent() + std::sqrt(std::sqrt(g2) * dx));
+      scene_.time.cfl, dx, speedBound(state.velocity) + std::sqrt(std::sqrt(g2) * dx));
   const TimeStepLimit capillary =
       capillaryLimit(state.interfaces.table, scene_.surface_tension, dx);
   return capillary.dt < advective.dt ? capillary : advective;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/regions/region_table.h"
+#include "core/scene/scene_error.h"
 #include "core/scene/scene_parser.h"
 #include "core/sim/time_step_limits.h"
 #include "tests/unit/scene_fixtures.h"
@@ -36,6 +37,34 @@ TEST(TestTimeStepLimits, GasGasFilmsCountTwice) {
   const double dx = 0.01, gamma = 0.07;
   const double film = std::sqrt((1.0 + 1.0) * dx * dx * dx / (4 * kPi * 2 * gamma));
   EXPECT_NEAR(capillaryLimit(table, gamma, dx).dt, film, 1e-15);
+}
+
+TEST(TestTimeStepLimits, SpeedBoundCoversDiagonalFlow) {
+  const Grid<2> grid(Vec<2>::Zero(), 0.25, Index<2>(4, 4));
+  MacField<2> u(grid);
+  u.component(0)[3] = -3.0f;  // the largest x and y components sit on different faces
+  u.component(1)[5] = 4.0f;
+  EXPECT_DOUBLE_EQ(speedBound(u), 5.0);  // sqrt(3² + 4²), not the largest component 4
+  u.component(1)[5] = 0.0f;
+  EXPECT_DOUBLE_EQ(speedBound(u), 3.0);  // an axis-aligned flow keeps its full step
+}
+
+TEST(TestTimeStepLimits, InfeasibleCapillaryLimitIsASceneError) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["surface_tension"] = 500.0;
+  doc["time"] = {{"fps", 24}, {"max_substeps", 10}};
+  try {
+    requireFeasibleSubsteps(parseScene(doc, "t"));
+    FAIL() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.where(), "/time/max_substeps");
+    EXPECT_NE(std::string(e.what()).find("raise /time/max_substeps to"), std::string::npos);
+  }
+  doc["time"]["max_substeps"] = 100000;
+  EXPECT_NO_THROW(requireFeasibleSubsteps(parseScene(doc, "t")));
+  doc["surface_tension"] = 0.0;
+  doc["time"]["max_substeps"] = 1;
+  EXPECT_NO_THROW(requireFeasibleSubsteps(parseScene(doc, "t")));
 }
 
 }  // namespace bubblesim
