@@ -15,19 +15,16 @@ struct PresetValue {
 };
 
 // "production" is the parser's own defaults (nothing to fill). The other two move along the
-// front measured by tools/study_accuracy_speed.py; docs/accuracy-speed.md gives the numbers.
+// front measured by tools/study_accuracy_speed.py (docs/accuracy-speed.md): a pressure
+// tolerance of 1e-4 and CFL 2 cost no measurable accuracy in the validation cases and save
+// time; 1e-8 takes the solver out of the error budget. Semi-Lagrangian advection and half the
+// particles per cell were measured too and are in no preset: they are not faster and lose
+// accuracy (Hysing L2 0.053 and 0.116 against 0.023 and 0.025 at 1/40).
 const std::map<std::string, std::vector<PresetValue>>& presets() {
   static const std::map<std::string, std::vector<PresetValue>> table = {
       {"production", {}},
-      {"preview",
-       {{"/method/advection", "semi_lagrangian", "semi_lagrangian"},
-        {"/method/pressure/tolerance", 1e-4, 1e-4},
-        {"/method/mlsls/particles_per_cell", 4, 8},  // half of n_seed (METHOD.md §3)
-        {"/time/cfl", 2.0, 2.0}}},
-      {"validation",
-       {{"/method/advection", "maccormack", "maccormack"},
-        {"/method/pressure/tolerance", 1e-8, 1e-8},
-        {"/time/cfl", 0.5, 0.5}}},
+      {"preview", {{"/method/pressure/tolerance", 1e-4, 1e-4}, {"/time/cfl", 2.0, 2.0}}},
+      {"validation", {{"/method/pressure/tolerance", 1e-8, 1e-8}}},
   };
   return table;
 }

@@ -208,22 +208,23 @@ TEST(TestSceneParser, QualityPresetFillsOnlyMissingKeys) {
 
   doc["quality"] = "preview";
   const Scene preview = parseScene(doc, "t");
-  EXPECT_EQ(preview.method.advection, AdvectionKind::kSemiLagrangian);
   EXPECT_DOUBLE_EQ(preview.method.pressure_tolerance, 1e-4);
   EXPECT_DOUBLE_EQ(preview.time.cfl, 2.0);
-  EXPECT_EQ(preview.method.particles_per_cell, 4);  // half of n_seed = 8 in 2D
+  EXPECT_EQ(preview.method.advection, plain.method.advection);  // not in the preset
+  EXPECT_EQ(preview.method.particles_per_cell, plain.method.particles_per_cell);
+
+  doc["time"] = {{"cfl", 0.25}};  // a key given by the scene wins over the preset
+  const Scene own_cfl = parseScene(doc, "t");
+  EXPECT_DOUBLE_EQ(own_cfl.time.cfl, 0.25);
+  EXPECT_DOUBLE_EQ(own_cfl.method.pressure_tolerance, 1e-4);
+  EXPECT_EQ(own_cfl.resolved.at("time").at("cfl"), 0.25);
 
   doc["quality"] = "validation";
-  doc["time"] = {{"cfl", 0.25}};  // a key given by the scene wins over the preset
+  doc["method"] = {{"pressure", {{"max_iterations", 900}}}};  // a sibling key stays
   const Scene validation = parseScene(doc, "t");
-  EXPECT_DOUBLE_EQ(validation.time.cfl, 0.25);
   EXPECT_DOUBLE_EQ(validation.method.pressure_tolerance, 1e-8);
-  EXPECT_EQ(validation.method.advection, AdvectionKind::kMacCormack);
-  EXPECT_EQ(validation.resolved.at("time").at("cfl"), 0.25);
-
-  json three = testing::bathScene3D();
-  three["quality"] = "preview";
-  EXPECT_EQ(parseScene(three, "t").method.particles_per_cell, 8);  // half of 16 in 3D
+  EXPECT_EQ(validation.method.pressure_max_iterations, 900);
+  EXPECT_DOUBLE_EQ(validation.time.cfl, 0.25);
 }
 
 TEST(TestSceneParser, QualityPresetErrorsNameTheirPointer) {
