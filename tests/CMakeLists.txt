@@ -47,6 +47,10 @@ set_tests_properties(hysing_quick PROPERTIES LABELS validation TIMEOUT 600)
 add_test(NAME cli COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
                           $<TARGET_FILE:bubblesim>)
 set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
+add_test(NAME stability_extremes
+         COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/stability/test_extremes.py
+                 $<TARGET_FILE:bubblesim>)
+set_tests_properties(stability_extremes PROPERTIES LABELS validation TIMEOUT 600)
 
 add_test(NAME vdb_roundtrip
          COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/test_vdb_roundtrip.py

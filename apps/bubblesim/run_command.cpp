@@ -281,8 +281,8 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     FrameStats stats;
     try {
       stats = sim.advanceFrame(&g_stop);
-    } catch (const NumericalError& e) {
-      report.setStatus(std::string("failed: ") + e.what());
+    } catch (const std::exception& e) {  // blow-up, CFL violation, a velocity turning NaN, ...
+      report.setStatus("failed in frame " + std::to_string(f) + ": " + e.what());
       report.write();
       throw;
     }

@@ -216,7 +216,13 @@ void PrescribedVelocity<D>::run(SimState<D>& state, double dt) {
     const bool frame_ends = end - state.time - dt <= 1e-12 * frame_seconds_;
     const double next = frame_ends ? end : state.time + dt;
     const int next_frame = frame_ends ? state.frame + 1 : state.frame;
-    check(state.grid, next, predictStep(next, next_frame, state.velocity.maxAbsComponent(), dx));
+    try {
+      check(state.grid, next, predictStep(next, next_frame, state.velocity.maxAbsComponent(), dx));
+    } catch (const SceneError&) {
+      // The field fails ahead of time: limit() samples the next substep again and reports it
+      // then, in the frame that needs it, so this frame still completes and is written.
+      checked_valid_ = false;
+    }
     samplings_reported_ = samplings_;  // since the last run(): this substep's samplings
     samplings_ = 0;
   } catch (const SceneError& e) {
