@@ -26,13 +26,15 @@ import csv
 import json
 import math
 import os
-import platform
 import subprocess
 import sys
 import tempfile
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import study_common  # noqa: E402  (machine description)
 
 try:
     import pyopenvdb as vdb
@@ -127,16 +129,6 @@ def run_case(binary, tracker, period, cells, out_dir, threads, max_seconds):
             "report_area_change": (disk["volume"] - area0) / area0, "l1": l1,
             "l1_per_length": l1 / (2 * math.pi * RADIUS), "particles": particle_count(report),
             "phi": phi}
-
-
-def machine_description():
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next(l.split(":", 1)[1].strip() for l in f if l.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return f"{os.cpu_count()}-core {model}, CPU backend"
 
 
 def fmt(value, spec):
@@ -273,7 +265,7 @@ def main():
                          f"wall {r['wall_s']:.1f} s, stages "
                          + ", ".join(f"{k} {v:.1f} s" for k, v in r["stage_s"].items())
                          if r["status"] == "ok" else ""), flush=True)
-    write_outputs(results, args, args.machine or machine_description(),
+    write_outputs(results, args, args.machine or study_common.machine_description(),
                   (load_at_start, load_average()))
     return 0 if all(r["status"] == "ok" or r["status"].startswith("skipped") for r in results) \
         else 1
