@@ -197,23 +197,52 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
     double value = proj.distance;
     if (!(std::abs(value) < dp)) value = (particles.normal[p].dot(to_particle) < 0 ? -dp : dp);
     // Beyond the end of a surface (a filament's tip, the projection clamped to the neighbours'
-    // extent) the offset is tangential and one normal cannot tell the side: let the
-    // neighbours' normals vote, each on its own offset.
-    if (proj.clamped || fits[static_cast<std::size_t>(slot[p])].degree < 2) {
-      double vote = 0.0;
-      neighbours.forEachWithin(particles.position[p], r_mls, [&](std::uint32_t q, double d2) {
-        vote += (1.0 - d2 / (r_mls * r_mls)) * particles.normal[q].dot(x - particles.position[q]);
-      });
-      value = vote < 0 ? -std::abs(value) : std::abs(value);
-    }
+    // extent) the offset to the fit is tangential and its side says nothing: take the side of
+    // the closest particle's own normal (appendix B's fallback). A vote of the neighbours'
+    // normals on their own offsets, used before, sums both sides of a filament thinner than
+    // r_MLS; far from it the farther side outweighs the nearer and flips the sign, and the
+    // overlap fix then turns the two agreeing bands into a spurious zero level that reseeding
+    // fills with particles (vortex in a box, docs/validation.md).
+    if (proj.clamped || fits[static_cast<std::size_t>(slot[p])].degree < 2)
+      value = particles.normal[p].dot(to_particle) < 0 ? -std::abs(value) : std::abs(value);
     phi.setStored(n, static_cast<float>(value));
   }
 
-  // Outside the band: ±band with the sign φ_i had there before this substep. The interface
-  // moved at most r_N/2 (the CFL bound) and stays inside the new band, so no cell outside the
-  // band changed sides; a flood fill from the band would leak through any gap in it.
-  for (std::size_t n = 0; n < count; ++n)
-    if (status[n] != kBand) phi.setStored(n, previous.value(phi.cellAt(n)) < 0 ? -band : band);
+  // Outside the band: ±band, one side per connected piece of the cells outside the band, the
+  // side most of its cells had before this substep. The interface moved at most r_N/2 (the CFL
+  // bound) and stays inside the new band, so no piece changed sides; a flood fill of signs from
+  // the band would leak through any gap in it. Taking each cell's own previous side instead
+  // freezes every band cell that had a wrong sign when the band moved off it (the wake of a
+  // filament tip); within a piece such cells are few and the majority repairs them.
+  std::vector<char> visited(count, 0);
+  std::vector<std::size_t> stack, piece;
+  for (std::size_t seed = 0; seed < count; ++seed) {
+    if (status[seed] == kBand || visited[seed]) continue;
+    piece.clear();
+    std::ptrdiff_t vote = 0;
+    visited[seed] = 1;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::size_t n = stack.back();
+      stack.pop_back();
+      piece.push_back(n);
+      vote += previous.value(phi.cellAt(n)) < 0 ? -1 : 1;
+      const Index<D> c = phi.cellAt(n) - phi.lo();
+      for (int a = 0; a < D; ++a)
+        for (int side : {-1, 1}) {
+          const int v = c[a] + side;
+          if (v < 0 || v >= m[a]) continue;
+          const std::size_t k = side > 0 ? n + stride[a] : n - stride[a];
+          if (status[k] == kBand || visited[k]) continue;
+          visited[k] = 1;
+          stack.push_back(k);
+        }
+    }
+    for (std::size_t n : piece) {
+      const bool inside = vote == 0 ? previous.value(phi.cellAt(n)) < 0 : vote < 0;
+      phi.setStored(n, inside ? -band : band);
+    }
+  }
   std::size_t fallbacks = 0;
   for (const MlsFit<D>& fit : fits) fallbacks += fit.degree < 2 ? 1 : 0;
   return fallbacks;
