@@ -1,20 +1,23 @@
-// \brief Grid-to-particle correction (paper §4.2.3): each particle of E_i moves onto the zero
-// level of the corrected φ_i and takes its normal from ∇φ_i; an interface cell holding too few
-// particles gets n_seed new ones on the MLS surface; of two particles closer than r_RM the one
-// with the larger number density is removed.
+// \brief Grid-to-particle correction (paper §4.2.3): the particles E_i are the primary record of
+// ∂Ω_i and the grid is rebuilt from them every substep (particle_to_grid.cpp), so they are not
+// moved onto the grid's φ_i = 0; each takes its normal from its own MLS fit; an interface cell
+// holding too few particles gets n_seed new ones on the MLS surface of the old particles; of two
+// same-facing particles closer than r_RM the one with the larger number density is removed.
 // Where the paper is silent or we depart from it (measured on the vortex in a box,
 // docs/validation.md):
-// - φ_i is sampled by Catmull-Rom interpolation (linear biases convex shapes inward by ~κΔx²/8
-//   per substep). Interpolation of either order is biased where φ_i's kink at a region's
-//   medial axis lies in the stencil — features thinner than ~3Δx — which inflates filaments;
-//   following only the overlap fix's correction instead avoided that for well-resolved shapes
-//   but let particles and grid drift apart at filament tips, so it is not used (nor is a
-//   projection onto each particle's own MLS fit: the same failure at the same moment).
-// - no redistancing before the projection: the particle-to-grid values already are distances.
+// - no projection onto φ_i = 0. Sampling φ_i (Catmull-Rom or linear) is biased wherever φ_i's
+//   kink at a region's medial axis lies in the stencil — every feature thinner than ~3Δx — and a
+//   projection every substep fed that bias back into the particles: the stretched filament of
+//   the vortex in a box inflated (+124% area at 64², +33% at 128²). The Losasso fix's
+//   disagreement between regions is left to the grid; with the regions' particles advected by
+//   the same velocity it stays at the fits' error.
 // - sparse cells: |φ_i| < Δx/2 at the centre and fewer than n_seed/2 particles within Δx of it
-//   (counting inside the cell flags every cell the interface only clips and redraws its
-//   particles every substep); new particles are projected onto the MLS fit of the nearest old
-//   particle and kept only inside the cell they were drawn for.
+//   (counting inside the cell flags every cell the interface only clips); new particles are
+//   projected onto the MLS fit of the nearest old particle (dropped when there is none within
+//   r_MLS: a zero of φ_i without particles is an artefact of the grid, not an interface) and
+//   kept only inside the cell they were drawn for. The old particles stay: deleting them, as the
+//   paper does, erased one side of every filament thinner than a cell (the seeds all landed on
+//   the side of the nearest old particle).
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -45,6 +48,9 @@ void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins
       const MlsProjection<D> proj = projectOntoMls(fit, seeds.position[k]);
       seeds.position[k] = proj.point;
       seeds.normal[k] = proj.normal;
+    } else {
+      keep[k] = 0;  // no particle surface here: a zero of φ_i alone is no interface
+      continue;
     }
     keep[k] = grid.cellContaining(seeds.position[k]) == seed_cells[k] ? 1 : 0;
   }
@@ -60,21 +66,20 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   CorrectionCounts counts;
   const double dx = grid.dx();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
-  std::vector<char> keep(particles.size(), 1);
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::ptrdiff_t p = 0; p < n; ++p) {
-    const std::size_t q = static_cast<std::size_t>(p);
-    // x ← x − φ_i(x)∇φ_i/|∇φ_i|, n ← ∇φ_i/|∇φ_i| (Newton steps on the cubic φ_i); a particle
-    // that cannot reach the zero level within half a cell lost its surface (merged, vanished).
-    const Vec<D> start = particles.position[q];
-    keep[q] = projectOntoLevelSet(phi, grid, particles.position[q], particles.normal[q]) &&
-                      (particles.position[q] - start).norm() < 0.5 * dx
-                  ? 1
-                  : 0;
+  // Positions stay where advection put them; normals come from each particle's own MLS fit
+  // (the predicted normal of the advection only builds the fit's frame).
+  {
+    const NeighbourGrid<D> own(grid, particles.position);
+    std::vector<Vec<D>> normals(particles.size());
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::ptrdiff_t p = 0; p < n; ++p) {
+      const std::size_t q = static_cast<std::size_t>(p);
+      const MlsFit<D> fit = fitMls(particles, own, q, settings.mls_radius * dx, dx);
+      normals[q] = projectOntoMls(fit, particles.position[q]).normal;
+    }
+    particles.normal = std::move(normals);
   }
-  const std::size_t before = particles.size();
-  particles.keep(keep);
-  counts.lost = before - particles.size();
+  std::vector<char> keep;
 
   // Reseeding: cells the interface crosses near their centre (|φ_i| < Δx/2) with fewer than
   // n_seed/2 particles within Δx of the centre. (Counting inside the cell, as the paper does,
@@ -105,12 +110,6 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
     projectSeedsOntoMls(particles, old_bins, grid, settings, seeds, seed_cells);
     std::vector<char> reseeded(phi.storedCells(), 0);
     for (const Index<D>& c : sparse) reseeded[phi.storedIndex(c)] = 1;
-    keep.assign(particles.size(), 1);
-    for (std::size_t p = 0; p < particles.size(); ++p) {
-      const Index<D> c = grid.cellContaining(particles.position[p]);
-      if (phi.inBox(c) && reseeded[phi.storedIndex(c)]) keep[p] = 0;
-    }
-    particles.keep(keep);
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       const Index<D> c = grid.cellContaining(seeds.position[k]);
       if (phi.inBox(c) && reseeded[phi.storedIndex(c)])
@@ -141,7 +140,8 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   for (std::uint32_t p : order) {
     if (!keep[p]) continue;
     bins.forEachWithin(particles.position[p], r_rm, [&](std::uint32_t q, double) {
-      if (q != p) keep[q] = 0;
+      // The other side of a filament thinner than r_RM is another surface: keep it.
+      if (q != p && particles.normal[q].dot(particles.normal[p]) > 0) keep[q] = 0;
     });
   }
   const std::size_t crowded = particles.size();
@@ -158,12 +158,10 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
     const CorrectionCounts c =
         correctParticles(in.phi[id], state.grid, this->settings_, static_cast<int>(id),
                          static_cast<std::uint64_t>(state.substep) + 1, state.particles[id]);
-    total.lost += c.lost;
     total.reseeded_cells += c.reseeded_cells;
     total.removed += c.removed;
   }
-  this->diagnostics_ = {{"lost", static_cast<double>(total.lost)},
-                        {"reseeded_cells", static_cast<double>(total.reseeded_cells)},
+  this->diagnostics_ = {{"reseeded_cells", static_cast<double>(total.reseeded_cells)},
                         {"removed", static_cast<double>(total.removed)}};
 }
 

@@ -3,9 +3,9 @@
 // u_G (SSP-RK3, normals by Dn/Dt = −(∇u)ᵀn), each φ_i is rebuilt in its narrow band from the
 // MLS fits of its particles (Algorithm 1: closest particle, local fit, Newton projection, projected
 // point adjustment), the Losasso overlap/vacuum fix gives χ_G and φ_G, and the particles are
-// corrected from the grid (project onto φ_i = 0, normals from ∇φ_i, reseed sparse interface
-// cells, remove crowded particles). The projection's curvature comes from the MLS fits of the two
-// regions at x_θ (METHOD.md §5).
+// corrected where needed (normals from their MLS fits, reseed sparse interface cells, remove
+// crowded particles; they are not projected onto the grid's φ_i = 0, see grid_to_particle.cpp). The
+// projection's curvature comes from the MLS fits of the two regions at x_θ (METHOD.md §5).
 #pragma once
 
 #include <cstdint>
@@ -62,7 +62,7 @@ class ParticleToGrid : public MlslsStage<D> {
   void run(SimState<D>& state, double dt) override;
 };
 
-// Stage "grid_to_particle": project E_i onto φ_i = 0, reseed, remove.
+// Stage "grid_to_particle": MLS normals, reseed, remove (E_i stays where advection put it).
 template <int D>
 class GridToParticle : public MlslsStage<D> {
  public:
@@ -108,9 +108,9 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
                                 const MlslsSettings& settings, bool whole_grid,
                                 const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi);
 
-// Grid-to-particle for one region: projection onto φ_i = 0, reseeding, removal.
+// Grid-to-particle for one region: normals from the particles' MLS fits, reseeding, removal.
 struct CorrectionCounts {
-  std::size_t lost = 0, reseeded_cells = 0, removed = 0;
+  std::size_t reseeded_cells = 0, removed = 0;
 };
 template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
