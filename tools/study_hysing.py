@@ -112,13 +112,17 @@ def main():
     parser.add_argument("--resolutions", default="40,80,160")
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "validation"))
     parser.add_argument("--threads", type=int)
+    parser.add_argument("--tracker", default="levelset", choices=["levelset", "mlsls"])
     args = parser.parse_args()
+    # levelset keeps the historical file names; other trackers get a suffix.
+    stem = "hysing_case1" + ("" if args.tracker == "levelset" else "_" + args.tracker)
     series = load_series()
     os.makedirs(args.out, exist_ok=True)
     results = []
     for cells in [int(c) for c in args.resolutions.split(",")]:
         with tempfile.TemporaryDirectory() as tmp:
-            rows, wall = run_case(args.binary, cells, tmp, args.threads)
+            rows, wall = run_case(args.binary, cells, tmp, args.threads,
+                                  ("--set", f"/method/tracker={args.tracker}"))
         f = figures(rows, series)
         f.update({"h": f"1/{cells}", "cells": cells, "wall_s": wall, "rows": rows})
         results.append(f)
@@ -127,16 +131,17 @@ def main():
               f"{f['v_l2_relative']:.3e}, wall {wall:.1f} s", flush=True)
 
     keys = ["c_min", "t_c_min", "v_max", "t_v_max", "y_c_3"]
-    with open(os.path.join(args.out, "hysing_case1.csv"), "w") as out:
+    with open(os.path.join(args.out, stem + ".csv"), "w") as out:
         out.write("h,cells,wall_s," + ",".join(keys) + ",v_l2_relative\n")
         for r in results:
             out.write(f"{r['h']},{r['cells']},{r['wall_s']:.2f}," +
                       ",".join(f"{r[k]:.5f}" for k in keys) + f",{r['v_l2_relative']:.5e}\n")
     machine = f"{platform.node()} ({os.cpu_count()} cores)"
-    with open(os.path.join(args.out, "hysing_case1.md"), "w") as md:
-        md.write("# Hysing et al. 2009, test case 1 (2D rising bubble)\n\n")
+    with open(os.path.join(args.out, stem + ".md"), "w") as md:
+        md.write(f"# Hysing et al. 2009, test case 1 (2D rising bubble), {args.tracker}\n\n")
         md.write(f"Produced by `tools/study_hysing.py {os.path.basename(args.binary)} --resolutions "
-                 f"{args.resolutions}` on {machine}, threads {args.threads or 'default'}.\n\n")
+                 f"{args.resolutions} --tracker {args.tracker}` on {machine}, threads "
+                 f"{args.threads or 'default'}.\n\n")
         md.write("| h | wall s | c_min | t(c_min) | V_max | t(V_max) | y_c(3) | L2(V_c − MooNMD)/L2 |\n")
         md.write("|---|---|---|---|---|---|---|---|\n")
         for name in ("TP2D", "FreeLIFE", "MooNMD"):
@@ -161,7 +166,7 @@ def main():
             ax.set_title(label)
         axes[0].legend()
         fig.tight_layout()
-        fig.savefig(os.path.join(args.out, "hysing_case1.png"), dpi=110)
+        fig.savefig(os.path.join(args.out, stem + ".png"), dpi=110)
     except ImportError:
         print("matplotlib missing: no plot", file=sys.stderr)
     return 0
