@@ -21,6 +21,8 @@ Cases (all 2D, CPU backend):
             rise velocity from the MooNMD series; c_min, V_max, y_c(3) against the table.
   smallest  static drop of radius 1.5 ... 6 cells, off the grid's symmetry, for 1000 substeps:
             volume drift, with and without volume control.
+  extremes  the scenes of tests/stability/test_extremes.py at full size (48², 12 frames):
+            largest bubble volume drift.
 Needs /usr/bin/python3 with numpy, matplotlib and pyopenvdb (Debian python3-openvdb).
 """
 import argparse
@@ -51,7 +53,7 @@ DATA = os.path.join(ROOT, "docs", "accuracy-speed")
 BEGIN, END = "<!-- study:begin -->", "<!-- study:end -->"
 
 KNOBS = ["tracker", "resolution", "advection", "tolerance", "particles_per_cell", "cfl",
-         "volume_control", "radius_cells", "quality"]
+         "volume_control", "radius_cells", "quality", "variant"]
 POINTERS = {"tracker": "/method/tracker", "resolution": "/domain/resolution",
             "advection": "/method/advection", "tolerance": "/method/pressure/tolerance",
             "particles_per_cell": "/method/mlsls/particles_per_cell", "cfl": "/time/cfl",
@@ -98,6 +100,7 @@ BASES = {
     "hysing": {"case": "hysing", "tracker": "levelset", "resolution": 40,
                "advection": "maccormack", "tolerance": 1e-6, "cfl": 0.5},
     "smallest": {"case": "smallest", "tracker": "levelset", "resolution": 32},
+    "extremes": {"case": "extremes", "tracker": "levelset", "resolution": 48},
 }
 
 
@@ -122,9 +125,18 @@ def plan(case, quick):
                                        ("quality", ["preview", "validation"], TRACKERS)])
     if case == "smallest":
         radii = [2.0, 4.0] if quick else [1.5, 2.0, 3.0, 4.0, 6.0]
-        return [{"case": "smallest", "tracker": t, "resolution": 32, "radius_cells": r,
+        runs = [{"case": "smallest", "tracker": t, "resolution": 32, "radius_cells": r,
                  "volume_control": vc}
                 for t in TRACKERS for vc in (True, False) for r in radii]
+        # The same radii in cells on a finer grid: is the threshold a matter of cells alone?
+        runs += [{"case": "smallest", "tracker": t, "resolution": 64, "radius_cells": r,
+                  "volume_control": True}
+                 for t in TRACKERS for r in ([] if quick else [2.0, 3.0, 4.0])]
+        return runs
+    if case == "extremes":
+        variants = ["ratio_1e4", "strong_tension", "radius_1.5", "swirl_cfl_2", "touching"]
+        return [{"case": "extremes", "tracker": t, "resolution": 48, "variant": v}
+                for v in (variants[:2] if quick else variants) for t in TRACKERS]
     raise ValueError(case)
 
 
@@ -255,6 +267,34 @@ def smallest_error(run, report):
     return {"error": drift, "area_change": volumes[-1] / volumes[0] - 1 if volumes[0] else -1.0}
 
 
+def extremes_scene(run):
+    """The scenes of tests/stability/test_extremes.py at twice their size and four times their
+    length (48² instead of 24², 12 frames instead of 3)."""
+    sys.path.insert(0, os.path.join(ROOT, "tests", "stability"))
+    import test_extremes as t
+    dx = 1.0 / run["resolution"]
+    swirl = {"initial": {"x": "-3*sin(pi*x)^2*sin(2*pi*y)", "y": "3*sin(pi*y)^2*sin(2*pi*x)"}}
+    changes = {
+        "ratio_1e4": {"phases/air/density": 0.1},
+        "strong_tension": {"surface_tension": 50.0, "gravity": [0, 0]},
+        "radius_1.5": {"regions": [t.circle("bubble", (0.5, 0.5), 1.5 * dx)]},
+        "swirl_cfl_2": {"time/cfl": 2.0, "surface_tension": 0.0, "velocity": swirl},
+        "touching": {"regions": [t.circle("left", (0.15, 0.5), 0.15),
+                                 t.circle("right", (0.45, 0.5), 0.15),
+                                 t.circle("floor", (0.75, 0.15), 0.15)]},
+    }[run["variant"]]
+    return t.scene(name=run["variant"].replace(".", "_"),
+                   **{"time/frames": 12, "time/max_substeps": 2000}, **changes)
+
+
+def extremes_error(run, report):
+    """Largest volume drift of a non-ambient region between the first and the last frame."""
+    first = {r["name"]: r["volume"] for r in report["frames"][0]["regions"]}
+    last = {r["name"]: r["volume"] for r in report["frames"][-1]["regions"]}
+    drift = max(abs(last[n] / first[n] - 1) for n in first if n != "pool")
+    return {"error": drift, "area_change": drift}
+
+
 CASES = {
     "vortex": ("vortex_in_box.json", vortex_arguments, vortex_error,
                "L1 shape error / perimeter at t = T (T = 2)"),
@@ -264,13 +304,21 @@ CASES = {
                "relative L2 distance of V_c(t) from MooNMD"),
     "smallest": ("static_bubble_2d.json", smallest_arguments, smallest_error,
                  "max |V(t)/V(1) - 1| over 1000 substeps"),
+    "extremes": (extremes_scene, lambda run: ["--frames", "12-12"], extremes_error,
+                 "largest bubble volume drift over 12 frames"),
 }
 
 
 def execute(binary, run, threads, max_seconds):
     scene, arguments, error, _ = CASES[run["case"]]
     with tempfile.TemporaryDirectory(prefix="bubblesim_study_") as out_dir:
-        scene_path = os.path.join(CONFIGS, scene)
+        if callable(scene):
+            scene_path = os.path.join(out_dir, "scene.json")
+            with open(scene_path, "w") as f:
+                json.dump(scene(run), f)
+            out_dir = os.path.join(out_dir, "out")
+        else:
+            scene_path = os.path.join(CONFIGS, scene)
         if run.get("quality"):
             with open(scene_path) as f:
                 doc = json.load(f)
@@ -321,6 +369,8 @@ def label(run):
             parts.append(f"{short}{value:g}" if isinstance(value, float) else f"{short}{value}")
     if run.get("quality"):
         parts.append(f"quality {run['quality']}")
+    if run.get("variant"):
+        parts.append(run["variant"])
     if run["case"] == "smallest":
         parts.append(f"r = {run['radius_cells']:g} cells")
         parts.append("vc on" if run["volume_control"] else "vc off")
@@ -384,7 +434,8 @@ def case_table(case, rows):
              "static": [("area change", "area_change", "+.2e")],
              "hysing": [("c_min", "c_min", ".4f"), ("Δc_min", "d_c_min", "+.4f"),
                         ("ΔV_max", "d_v_max", "+.2%"), ("Δy_c(3)", "d_y_c_3", "+.2%")],
-             "smallest": [("V(end)/V(1) − 1", "area_change", "+.2e")]}[case]
+             "smallest": [("V(end)/V(1) − 1", "area_change", "+.2e")],
+             "extremes": []}[case]
     head = (["configuration", "error"] + [e[0] for e in extra] +
             ["wall s", "substeps", "peak host MB", "particles", "dt limits", "front"])
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -439,18 +490,18 @@ def write_outputs(results, args, context):
            f"load average {context['load']} (other work shared the machine: wall times are "
            "comparable within this table, not absolute). Data: "
            "[accuracy-speed/runs.csv](accuracy-speed/runs.csv).", ""]
-    for case in ("vortex", "static", "hysing", "smallest"):
+    for case in BASES:
         rows = [r for r in results if r["case"] == case]
         if not rows:
             continue
         out += [f"### {case}: {CASES[case][3]}", ""]
-        if case != "smallest":
+        if case not in ("smallest", "extremes"):
             orders = {t: order(rows, t) for t in TRACKERS}
             out.append("Observed order of the error over the resolution sweep: " + ", ".join(
                 f"{t} {fmt(o, '.2f')}" for t, o in orders.items()) + ".")
             out.append("")
         out += case_table(case, rows) + [""]
-        if case != "smallest" and plot(case, rows, os.path.join(DATA, f"{case}.png")):
+        if case not in ("smallest", "extremes") and plot(case, rows, os.path.join(DATA, f"{case}.png")):
             out += [f"![{case}: error against wall time](accuracy-speed/{case}.png)", ""]
     out += ["### Cost of each stage (ms per substep, base configurations)", ""]
     out += stage_table(results) + ["", END]
@@ -464,7 +515,7 @@ def write_outputs(results, args, context):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("binary")
-    parser.add_argument("--cases", default="vortex,static,hysing,smallest")
+    parser.add_argument("--cases", default=",".join(BASES))
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--max-seconds", type=float, default=900.0)
     parser.add_argument("--quick", action="store_true", help="a few runs per case (minutes)")

@@ -19,7 +19,8 @@ struct PresetValue {
 // tolerance of 1e-4 and CFL 2 cost no measurable accuracy in the validation cases and save
 // time; 1e-8 takes the solver out of the error budget. Semi-Lagrangian advection and half the
 // particles per cell were measured too and are in no preset: they are not faster and lose
-// accuracy (Hysing L2 0.053 and 0.116 against 0.023 and 0.025 at 1/40).
+// accuracy (levelset Hysing 1/40 L2 0.053 against 0.023; mlsls static-drop currents at 32²
+// 17x larger with 4 particles per cell).
 const std::map<std::string, std::vector<PresetValue>>& presets() {
   static const std::map<std::string, std::vector<PresetValue>> table = {
       {"production", {}},
