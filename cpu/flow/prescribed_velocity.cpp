@@ -32,11 +32,12 @@ template <int D>
 double FaceSampler::sample(const Grid<D>& grid, double t, MacField<D>* out) {
   const int threads = std::max(1, omp_get_max_threads());
   while (static_cast<int>(evaluators_.size()) < threads) evaluators_.push_back(evaluators_[0]);
-  double largest = 0.0;
+  double sum_of_squares = 0.0;  // of each axis' largest |u_a|: speedBound() of the samples
   bool finite = true;
   for (int a = 0; a < D; ++a) {
     const long n = static_cast<long>(grid.faceCount(a));
     float* values = out ? out->component(a).data() : nullptr;
+    double largest = 0.0;
 #pragma omp parallel num_threads(threads) reduction(max : largest) reduction(&& : finite)
     {
       VelocityEvaluator& u = evaluators_[static_cast<std::size_t>(omp_get_thread_num())];
@@ -49,8 +50,10 @@ double FaceSampler::sample(const Grid<D>& grid, double t, MacField<D>* out) {
         if (values) values[f] = static_cast<float>(v);
       }
     }
+    sum_of_squares += largest * largest;
   }
-  if (finite) return largest;
+  const double bound = std::sqrt(sum_of_squares);
+  if (finite) return bound;
   // Name the first face where the field is not finite (a scene error found while running).
   VelocityEvaluator& u = evaluators_[0];
   for (int a = 0; a < D; ++a)
@@ -64,7 +67,7 @@ double FaceSampler::sample(const Grid<D>& grid, double t, MacField<D>* out) {
       msg << ") at t = " << t << " s; the velocity must be finite everywhere in the domain";
       throw SceneError(field_.pointers[a], msg.str());
     }
-  return largest;
+  return bound;
 }
 
 template <int D>
@@ -73,7 +76,7 @@ double FaceSampler::fill(double t, MacField<D>& velocity) {
 }
 
 template <int D>
-double FaceSampler::maxAbsComponent(const Grid<D>& grid, double t) {
+double FaceSampler::speedBound(const Grid<D>& grid, double t) {
   return sample<D>(grid, t, nullptr);
 }
 
@@ -93,10 +96,10 @@ double PrescribedVelocity<D>::sampleSteady(const Grid<D>& grid) const {
 
 template <int D>
 double PrescribedVelocity<D>::predictStep(double start, int frame, double u_max, double dx) const {
-  const double reach = cfl_ * dx;  // dt · max|u_a| may not exceed this
+  const double reach = cfl_ * dx;  // dt · |u|_bound may not exceed this
   double dt = std::numeric_limits<double>::infinity();
   if (have_last_) {
-    // max|u_a| at start + dt/2 ~ a + b·dt, a growing figure extrapolated from the last two
+    // |u|_bound at start + dt/2 ~ a + b·dt, a growing figure extrapolated from the last two
     // midpoints (a shrinking one is taken as it was); the largest dt with dt·(a + b·dt) <= reach.
     const double rate = std::max(0.0, last_rate_);
     const double a = last_max_ + rate * (start - last_time_);
@@ -165,14 +168,14 @@ TimeStepLimit PrescribedVelocity<D>::limit(const SimState<D>& state) const {
   try {
     if (!sampler_.dependsOnTime()) return advectiveLimit(cfl_, dx, sampleSteady(state.grid));
     if (!checked_valid_ || checked_start_ != state.time) {  // the first substep
-      double u_max = state.velocity.maxAbsComponent();
+      double u_max = bubblesim::speedBound(state.velocity);
       if (!have_last_) {
-        u_max = sampler_.maxAbsComponent(state.grid, state.time);
+        u_max = sampler_.speedBound(state.grid, state.time);
         ++samplings_;
       }
       check(state.grid, state.time, predictStep(state.time, state.frame, u_max, dx));
     }
-    // A failing check: dt becomes cfl·dx / max|u_a| at the midpoint, sampled anew.
+    // A failing check: dt becomes cfl·dx / |u|_bound at the midpoint, sampled anew.
     for (int attempt = 0; attempt < 4 && checked_max_ * checked_dt_ > cfl_ * dx * (1 + 1e-9);
          ++attempt)
       check(state.grid, state.time, cfl_ * dx / checked_max_);
@@ -217,7 +220,8 @@ void PrescribedVelocity<D>::run(SimState<D>& state, double dt) {
     const double next = frame_ends ? end : state.time + dt;
     const int next_frame = frame_ends ? state.frame + 1 : state.frame;
     try {
-      check(state.grid, next, predictStep(next, next_frame, state.velocity.maxAbsComponent(), dx));
+      check(state.grid, next,
+            predictStep(next, next_frame, bubblesim::speedBound(state.velocity), dx));
     } catch (const SceneError&) {
       // The field fails ahead of time: limit() samples the next substep again and reports it
       // then, in the frame that needs it, so this frame still completes and is written.
@@ -232,8 +236,8 @@ void PrescribedVelocity<D>::run(SimState<D>& state, double dt) {
 
 template double FaceSampler::fill<2>(double, MacField<2>&);
 template double FaceSampler::fill<3>(double, MacField<3>&);
-template double FaceSampler::maxAbsComponent<2>(const Grid<2>&, double);
-template double FaceSampler::maxAbsComponent<3>(const Grid<3>&, double);
+template double FaceSampler::speedBound<2>(const Grid<2>&, double);
+template double FaceSampler::speedBound<3>(const Grid<3>&, double);
 template void fillVelocity<2>(const VelocityFieldSpec&, double, MacField<2>&);
 template void fillVelocity<3>(const VelocityFieldSpec&, double, MacField<3>&);
 template class PrescribedVelocity<2>;

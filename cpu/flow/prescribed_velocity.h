@@ -18,13 +18,14 @@ class FaceSampler {
  public:
   FaceSampler(const VelocityFieldSpec& field, int dimension);
   bool dependsOnTime() const { return evaluators_.front().dependsOnTime(); }
-  // Sets every face of `velocity` to u(x_face, t); returns the largest |component|. Throws
+  // Sets every face of `velocity` to u(x_face, t); returns the speed bound sqrt(Σ_a max|u_a|²)
+  // (core/sim/time_step_limits.h). Throws
   // SceneError at the expression's pointer, naming the point, where the field is not finite.
   template <int D>
   double fill(double t, MacField<D>& velocity);
-  // The largest |component| over the faces of `grid` at time t, nothing stored.
+  // The speed bound over the faces of `grid` at time t, nothing stored.
   template <int D>
-  double maxAbsComponent(const Grid<D>& grid, double t);
+  double speedBound(const Grid<D>& grid, double t);
 
  private:
   template <int D>
@@ -53,7 +54,7 @@ class PrescribedVelocity : public Stage<D> {
   std::string name() const override { return "prescribed_velocity"; }
   TimeStepLimit limit(const SimState<D>& state) const override;  // "cfl"
   void run(SimState<D>& state, double dt) override;
-  // Of the last substep: "cells_per_substep", max|u_a|·dt/dx (the CFL number it had), and
+  // Of the last substep: "cells_per_substep", |u|_bound·dt/dx (the CFL number it had), and
   // "samplings", how often the field was sampled for it.
   std::map<std::string, double> diagnostics() const override {
     return {{"cells_per_substep", cells_per_substep_}, {"samplings", samplings_reported_}};
@@ -64,9 +65,9 @@ class PrescribedVelocity : public Stage<D> {
   void loadState(const SimState<D>& state, const char*& p, const char* end) override;
 
  private:
-  double sampleSteady(const Grid<D>& grid) const;  // returns the largest |component|
-  // The dt a substep from `start` may take: predicted, capped by the CFL of u_G's largest
-  // component `u_max` (the simulation's own limit) and by the frame's end.
+  double sampleSteady(const Grid<D>& grid) const;  // returns the speed bound
+  // The dt a substep from `start` may take: predicted, capped by the CFL of u_G's speed bound
+  // `u_max` (the simulation's own limit) and by the frame's end.
   double predictStep(double start, int frame, double u_max, double dx) const;
   // Samples the field at start + dt/2 into checked_.
   void check(const Grid<D>& grid, double start, double dt) const;
@@ -77,13 +78,13 @@ class PrescribedVelocity : public Stage<D> {
   // A field without t is sampled once.
   mutable MacField<D> steady_;
   mutable double steady_max_ = -1.0;
-  // The planned substep: its start, dt, and the sample at its midpoint with its largest |u_a|.
+  // The planned substep: its start, dt, and the sample at its midpoint with its speed bound.
   mutable MacField<D> checked_;
   mutable double checked_start_ = 0.0, checked_dt_ = 0.0, checked_max_ = 0.0;
   mutable bool checked_valid_ = false;
   mutable int samplings_ = 0;  // since the last run()
   int samplings_reported_ = 0;
-  // The last midpoint: its time, largest |component| and that figure's rate of change.
+  // The last midpoint: its time, speed bound and that figure's rate of change.
   bool have_last_ = false;
   double last_time_ = 0.0, last_max_ = 0.0, last_rate_ = 0.0;
   double cells_per_substep_ = 0.0;

@@ -28,14 +28,16 @@ TEST(TestPrescribedVelocity, SetsEveryFaceToTheExpressionAtTheSubstepMidpoint) {
   const Scene scene = parseScene(testing::bubbleScene2D(), "t");
   SimState<2> state = testing::initialState<2>(scene);
   state.time = 0.25;
-  // max |u_a| = 3 + t (u_x on x = 1) grows during a substep.
-  cpu::PrescribedVelocity<2> stage(field("1 + 2*x + t", "y - 3*t"), 1.0, /*frame_seconds=*/1.0);
+  // The speed bound sqrt(max|u_x|² + max|u_y|²) = 1.25 (3 + t) (u_x and u_y largest on x = 1
+  // and y = 1) grows during a substep, linearly.
+  cpu::PrescribedVelocity<2> stage(field("1 + 2*x + t", "0.75*(3 + t)*y"), 1.0,
+                                   /*frame_seconds=*/1.0);
   const Grid<2>& g = state.grid;
   const double dx = g.dx();
   // The limit holds the CFL at the substep's midpoint, where the field is sampled (a shortened
   // substep is checked again, so it may end a little below the CFL).
   const auto cellsAtMidpoint = [&](double step) {
-    return step * (3 + state.time + 0.5 * step) / dx;
+    return step * 1.25 * (3 + state.time + 0.5 * step) / dx;
   };
   TimeStepLimit l = stage.limit(state);
   EXPECT_EQ(l.name, "cfl");
@@ -48,11 +50,11 @@ TEST(TestPrescribedVelocity, SetsEveryFaceToTheExpressionAtTheSubstepMidpoint) {
   for (int a = 0; a < 2; ++a)
     for (std::size_t n = 0; n < g.faceCount(a); ++n) {
       const Vec<2> x = g.faceCenter(a, g.faceFromLinear(a, n));
-      const double expected = a == 0 ? 1 + 2 * x[0] + tm : x[1] - 3 * tm;
+      const double expected = a == 0 ? 1 + 2 * x[0] + tm : 0.75 * (3 + tm) * x[1];
       ASSERT_FLOAT_EQ(state.velocity.component(a)[n], static_cast<float>(expected))
           << "axis " << a << " face " << n;
     }
-  EXPECT_NEAR(stage.diagnostics().at("cells_per_substep"), 3.3 * dt / dx, 1e-9);
+  EXPECT_NEAR(stage.diagnostics().at("cells_per_substep"), 1.25 * 3.3 * dt / dx, 1e-6);
 
   // One midpoint known: its maximum is the guess, the check at the new midpoint corrects it.
   state.time += dt;  // as Simulation<D> advances it: 0.35
