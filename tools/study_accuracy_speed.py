@@ -485,7 +485,8 @@ def write_outputs(results, args, context):
             w.writerow([" ".join(r[c]) if c == "dt_limits" and c in r else r.get(c, "")
                         for c in columns])
     out = [BEGIN, "",
-           f"Produced by `{context['command']}` on {context['machine']}, "
+           f"Tables written by `{context['command']}` (rows cached in runs.json from earlier "
+           f"calls keep their own figures) on {context['machine']}, "
            f"{context['date']}; runs single-threaded (`--threads {args.threads}`), CPU backend; "
            f"load average {context['load']} (other work shared the machine: wall times are "
            "comparable within this table, not absolute). Data: "
