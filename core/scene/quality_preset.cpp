@@ -10,22 +10,22 @@ using json = nlohmann::json;
 
 struct PresetValue {
   const char* pointer;
-  json in_2d;
-  json in_3d;
+  json value;
 };
 
 // "production" is the parser's own defaults (nothing to fill). The other two move along the
 // front measured by tools/study_accuracy_speed.py (docs/accuracy-speed.md): a pressure
-// tolerance of 1e-4 and CFL 2 cost no measurable accuracy in the validation cases and save
-// time; 1e-8 takes the solver out of the error budget. Semi-Lagrangian advection and half the
+// tolerance of 1e-4 costs no measurable accuracy, CFL 2 none in Hysing, 30% less error for the
+// levelset vortex and 4x more (still 230x below levelset) for the mlsls one, and both save
+// steps; 1e-8 takes the solver out of the error budget. Semi-Lagrangian advection and half the
 // particles per cell were measured too and are in no preset: they are not faster and lose
 // accuracy (levelset Hysing 1/40 L2 0.053 against 0.023; mlsls static-drop currents at 32²
 // 17x larger with 4 particles per cell).
 const std::map<std::string, std::vector<PresetValue>>& presets() {
   static const std::map<std::string, std::vector<PresetValue>> table = {
       {"production", {}},
-      {"preview", {{"/method/pressure/tolerance", 1e-4, 1e-4}, {"/time/cfl", 2.0, 2.0}}},
-      {"validation", {{"/method/pressure/tolerance", 1e-8, 1e-8}}},
+      {"preview", {{"/method/pressure/tolerance", 1e-4}, {"/time/cfl", 2.0}}},
+      {"validation", {{"/method/pressure/tolerance", 1e-8}}},
   };
   return table;
 }
@@ -53,13 +53,13 @@ const std::vector<std::string>& qualityPresetNames() {
   return names;
 }
 
-void applyQualityPreset(const std::string& quality, int dimension, json& document) {
+void applyQualityPreset(const std::string& quality, json& document) {
   const auto preset = presets().find(quality);
   if (preset == presets().end()) throw std::invalid_argument("unknown quality preset " + quality);
   for (const PresetValue& v : preset->second) {
     const json::json_pointer pointer(v.pointer);
     if (!makeParents(document, pointer) || document.contains(pointer)) continue;
-    document[pointer] = dimension == 2 ? v.in_2d : v.in_3d;
+    document[pointer] = v.value;
   }
 }
 

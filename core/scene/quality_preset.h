@@ -15,8 +15,8 @@ namespace bubblesim {
 const std::vector<std::string>& qualityPresetNames();
 
 // Writes the preset's values into `document` where the scene gives none. `quality` must be one
-// of qualityPresetNames(); `dimension` is 2 or 3. A parent that exists but is not an object is
-// left alone (the parser reports it).
-void applyQualityPreset(const std::string& quality, int dimension, nlohmann::json& document);
+// of qualityPresetNames(). A parent that exists but is not an object is left alone (the parser
+// reports it).
+void applyQualityPreset(const std::string& quality, nlohmann::json& document);
 
 }  // namespace bubblesim

@@ -314,7 +314,7 @@ Scene parseScene(json document, const std::string& name) {
   const int d = scene.dimension;
   // Before any method or time key is read: the preset fills the keys the scene leaves out.
   scene.quality = root.choice("quality", qualityPresetNames(), qualityPresetNames().front());
-  applyQualityPreset(scene.quality, d, document);
+  applyQualityPreset(scene.quality, document);
   scene.name = root.string("name", name);
   requirePortableName(scene.name, "/name");
   scene.seed = static_cast<std::uint64_t>(requireAtLeast(root.integer("seed", 1), 0, "/seed"));
