@@ -42,14 +42,16 @@ __global__ void semiLagrangianKernel(ConstMacView velocity, Lattice phi, float* 
   out[latticeLinear(phi, i, j, k)] = semiLagrangianValue(velocity, phi, g, cfl);
 }
 
+// first_order_cells (velocity faces normal to `axis` only; null for cell scalars): see
+// macCormackFaceValue.
 __global__ void macCormackKernel(ConstMacView velocity, Lattice phi, Lattice forward, float* out,
-                                 double cfl) {
+                                 double cfl, const unsigned char* first_order_cells, int axis) {
   int i, j, k;
   if (!threadPoint(phi, i, j, k)) return;
   double g[3];
   latticePoint(phi, i, j, k, g);
   const std::size_t index = latticeLinear(phi, i, j, k);
-  out[index] = macCormackValue(velocity, phi, forward, index, g, cfl);
+  out[index] = macCormackFaceValue(velocity, phi, forward, index, g, cfl, first_order_cells, axis);
 }
 
 __global__ void sampleVelocityKernel(ConstMacView velocity, const double* points, std::size_t count,
@@ -78,11 +80,12 @@ void launchSemiLagrangian(const ConstMacView& velocity, const Lattice& phi, floa
 }
 
 void launchMacCormack(const ConstMacView& velocity, const Lattice& phi, const Lattice& forward,
-                      float* out, double cfl) {
+                      float* out, double cfl, const unsigned char* first_order_cells = nullptr,
+                      int axis = 0) {
   const dim3 block = phi.size[2] > 1 ? dim3(32, 4, 2) : dim3(32, 8, 1);
   const dim3 grid(blocksFor(phi.size[0], block.x), blocksFor(phi.size[1], block.y),
                   blocksFor(phi.size[2], block.z));
-  macCormackKernel<<<grid, block>>>(velocity, phi, forward, out, cfl);
+  macCormackKernel<<<grid, block>>>(velocity, phi, forward, out, cfl, first_order_cells, axis);
   check(cudaGetLastError(), "macCormackKernel launch");
 }
 
@@ -163,7 +166,8 @@ std::size_t faceBytes(const GridShape& shape, int axis) {
 struct AdvectionWorkspace::Buffers {
   DeviceBuffer velocity[3];  // the input velocity, also the carrier of scalars
   DeviceBuffer result[3];
-  DeviceBuffer forward[3];  // MacCormack's phi^
+  DeviceBuffer forward[3];   // MacCormack's phi^
+  DeviceBuffer first_order;  // the cells where MacCormack falls back to semi-Lagrangian
   DeviceBuffer scalar_in, scalar_out, scalar_forward;
   DeviceBuffer points, samples;
   cudaEvent_t start = nullptr, stop = nullptr;
@@ -176,7 +180,7 @@ struct AdvectionWorkspace::Buffers {
 
   std::size_t bytes() const {
     std::size_t n = scalar_in.bytes() + scalar_out.bytes() + scalar_forward.bytes() +
-                    points.bytes() + samples.bytes();
+                    points.bytes() + samples.bytes() + first_order.bytes();
     for (int a = 0; a < 3; ++a) n += velocity[a].bytes() + result[a].bytes() + forward[a].bytes();
     return n;
   }
@@ -214,10 +218,12 @@ std::size_t AdvectionWorkspace::deviceBytes() const {
 }
 
 void AdvectionWorkspace::advectVelocity(const ConstMacView& in, const MacView& out, double dt,
-                                        AdvectionScheme scheme) {
+                                        AdvectionScheme scheme,
+                                        const unsigned char* first_order_cells) {
   checkArguments(invalidVelocityAdvectionReason(in, out), "cuda::advectVelocity");
   const GridShape& shape = in.shape;
   const bool mac_cormack = scheme == AdvectionScheme::kMacCormack;
+  const bool flagged = mac_cormack && first_order_cells != nullptr;
   Buffers& b = *buffers_;
   std::size_t bytes[3] = {0, 0, 0};
   for (int a = 0; a < shape.dim; ++a) bytes[a] = faceBytes(shape, a);
@@ -232,9 +238,12 @@ void AdvectionWorkspace::advectVelocity(const ConstMacView& in, const MacView& o
            {&b.result[2], bytes[2]},
            {&b.forward[0], forward_bytes[0]},
            {&b.forward[1], forward_bytes[1]},
-           {&b.forward[2], forward_bytes[2]}});
+           {&b.forward[2], forward_bytes[2]},
+           {&b.first_order, flagged ? shape.cellCount() : b.first_order.bytes()}});
 
   const ConstMacView velocity = b.uploadVelocity(in);
+  if (flagged) upload(b.first_order, first_order_cells, shape.cellCount());
+  const unsigned char* device_flags = flagged ? b.first_order.as<unsigned char>() : nullptr;
   const double cfl = dt / shape.dx;
   b.startTimer();
   if (!mac_cormack) {
@@ -248,7 +257,7 @@ void AdvectionWorkspace::advectVelocity(const ConstMacView& in, const MacView& o
     for (int a = 0; a < shape.dim; ++a)
       launchMacCormack(velocity, faceLattice(shape, a, velocity.u[a]),
                        faceLattice(shape, a, b.forward[a].as<float>()), b.result[a].as<float>(),
-                       cfl);
+                       cfl, device_flags, a);
   }
   b.stopTimer();
   for (int a = 0; a < shape.dim; ++a) download(out.u[a], b.result[a], bytes[a]);
@@ -318,8 +327,9 @@ AdvectionWorkspace& defaultAdvectionWorkspace() {
   return workspace;
 }
 
-void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme) {
-  defaultAdvectionWorkspace().advectVelocity(in, out, dt, scheme);
+void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme,
+                    const unsigned char* first_order_cells) {
+  defaultAdvectionWorkspace().advectVelocity(in, out, dt, scheme, first_order_cells);
 }
 
 void advectCellScalar(const ConstMacView& vel, const GridShape& shape, const float* phi_in,

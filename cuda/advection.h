@@ -23,8 +23,8 @@ class AdvectionWorkspace {
   AdvectionWorkspace& operator=(const AdvectionWorkspace&) = delete;
 
   // Same contracts as cpu::advectVelocity / cpu::advectCellScalar (std::invalid_argument too).
-  void advectVelocity(const ConstMacView& in, const MacView& out, double dt,
-                      AdvectionScheme scheme);
+  void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme,
+                      const unsigned char* first_order_cells = nullptr);
   void advectCellScalar(const ConstMacView& vel, const GridShape& shape, const float* phi_in,
                         float* phi_out, double dt, AdvectionScheme scheme);
 
@@ -48,7 +48,8 @@ class AdvectionWorkspace {
 // The process-wide workspace the free functions below use (created on first use).
 AdvectionWorkspace& defaultAdvectionWorkspace();
 
-void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme);
+void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme,
+                    const unsigned char* first_order_cells = nullptr);
 void advectCellScalar(const ConstMacView& vel, const GridShape& shape, const float* phi_in,
                       float* phi_out, double dt, AdvectionScheme scheme);
 

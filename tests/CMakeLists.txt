@@ -20,6 +20,7 @@ add_executable(bubblesim_unit_tests
   unit/test_poisson_mgpcg.cpp
   unit/test_advection.cpp
   unit/test_viscosity.cpp
+  unit/test_velocity_advection.cpp
   unit/test_mls_surface.cpp
   unit/test_velocity_expression.cpp
   unit/test_prescribed_velocity.cpp)

@@ -51,8 +51,9 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
       cpu::AdvectVelocityFn advect = cpu::advectVelocity;
 #ifdef BUBBLESIM_HAVE_CUDA
       if (gpu)
-        advect = [](const ConstMacView& in, const MacView& out, double dt, AdvectionScheme s) {
-          cuda::advectVelocity(in, out, dt, s);
+        advect = [](const ConstMacView& in, const MacView& out, double dt, AdvectionScheme s,
+                    const unsigned char* first_order_cells) {
+          cuda::advectVelocity(in, out, dt, s, first_order_cells);
         };
 #endif
       sim.addStage(std::make_unique<cpu::VelocityAdvection<D>>(scheme, std::move(advect)));

@@ -63,6 +63,46 @@ BUBBLESIM_HOST_DEVICE inline float macCormackValue(const ConstMacView& velocity,
   return static_cast<float>(clampTo(corrected, bounds.lowest, bounds.highest));
 }
 
+// Whether lattice point `index` of the faces normal to `axis` (lattice `faces`) touches a cell
+// flagged in `first_order_cells` (one byte per cell, GridShape's layout; null flags none): one
+// of the face's two cells, (i-1) and i along axis, where they exist.
+BUBBLESIM_HOST_DEVICE inline bool touchesFlaggedCell(const unsigned char* first_order_cells,
+                                                     const Lattice& faces, int axis,
+                                                     std::size_t index) {
+  if (first_order_cells == nullptr) return false;
+  int p[3];
+  std::size_t rest = index;
+  for (int d = 0; d < 3; ++d) {
+    p[d] = static_cast<int>(rest % static_cast<std::size_t>(faces.size[d]));
+    rest /= static_cast<std::size_t>(faces.size[d]);
+  }
+  const int nx = faces.size[0] - (axis == 0 ? 1 : 0), ny = faces.size[1] - (axis == 1 ? 1 : 0);
+  for (int side = -1; side <= 0; ++side) {
+    int c[3] = {p[0], p[1], p[2]};
+    c[axis] += side;
+    if (c[axis] < 0 || c[axis] >= faces.size[axis] - 1) continue;
+    const std::size_t cell = static_cast<std::size_t>(c[0]) +
+                             static_cast<std::size_t>(nx) *
+                                 (static_cast<std::size_t>(c[1]) +
+                                  static_cast<std::size_t>(ny) * static_cast<std::size_t>(c[2]));
+    if (first_order_cells[cell]) return true;
+  }
+  return false;
+}
+
+// MacCormack value of velocity component `axis` at face point `index`, or the semi-Lagrangian
+// one (`forward`) where the face touches a first-order cell: next to a density jump the light
+// phase's tangential velocity jumps at cell scale, and the correction (phi - phi~)/2 there
+// pumps energy into the flow (a swirl at density ratio 830 went from 3 to 47 m/s in 12 frames;
+// docs/validation.md). The clamp bounds each step, not the growth over many.
+BUBBLESIM_HOST_DEVICE inline float macCormackFaceValue(
+    const ConstMacView& velocity, const Lattice& phi, const Lattice& forward, std::size_t index,
+    const double g[3], double cfl, const unsigned char* first_order_cells, int axis) {
+  if (touchesFlaggedCell(first_order_cells, phi, axis, index))
+    return loadReadOnly(forward.values + index);
+  return macCormackValue(velocity, phi, forward, index, g, cfl);
+}
+
 // Host-side argument checks shared by both backends: the reason the input can't be advected,
 // or nullptr when it can.
 inline const char* invalidShapeReason(const GridShape& shape) {

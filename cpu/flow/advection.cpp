@@ -36,10 +36,13 @@ void semiLagrangianStep(const ConstMacView& velocity, const Lattice& phi, float*
   });
 }
 
+// first_order_cells (velocity faces normal to `axis` only; null for cell scalars): see
+// macCormackFaceValue.
 void macCormackStep(const ConstMacView& velocity, const Lattice& phi, const Lattice& forward,
-                    float* out, double cfl) {
+                    float* out, double cfl, const unsigned char* first_order_cells = nullptr,
+                    int axis = 0) {
   forEachLatticePoint(phi, out, [&](std::size_t index, const double g[3]) {
-    return macCormackValue(velocity, phi, forward, index, g, cfl);
+    return macCormackFaceValue(velocity, phi, forward, index, g, cfl, first_order_cells, axis);
   });
 }
 
@@ -50,7 +53,8 @@ std::size_t pointCount(const Lattice& lattice) {
 
 }  // namespace
 
-void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme) {
+void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme,
+                    const unsigned char* first_order_cells) {
   throwIf(invalidVelocityAdvectionReason(in, out), "cpu::advectVelocity");
   const double cfl = dt / in.shape.dx;
   const int dim = in.shape.dim;
@@ -68,7 +72,8 @@ void advectVelocity(const ConstMacView& in, const MacView& out, double dt, Advec
   }
   for (int a = 0; a < dim; ++a)
     macCormackStep(in, faceLattice(in.shape, a, in.u[a]),
-                   faceLattice(in.shape, a, forward[a].data()), out.u[a], cfl);
+                   faceLattice(in.shape, a, forward[a].data()), out.u[a], cfl, first_order_cells,
+                   a);
 }
 
 void advectCellScalar(const ConstMacView& vel, const GridShape& shape, const float* phi_in,

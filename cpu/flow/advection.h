@@ -12,8 +12,11 @@
 namespace bubblesim::cpu {
 
 // out = u advected by itself over dt. in and out are distinct arrays of the same shape.
+// MacCormack falls back to semi-Lagrangian on the faces of the cells flagged in
+// first_order_cells (one byte per cell, null for none; see macCormackFaceValue).
 // Throws std::invalid_argument on a bad shape, null or aliased arrays.
-void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme);
+void advectVelocity(const ConstMacView& in, const MacView& out, double dt, AdvectionScheme scheme,
+                    const unsigned char* first_order_cells = nullptr);
 
 // phi_out = cell-centred phi_in (shape.cellCount() values) advected by vel over dt; shape must
 // equal vel.shape, phi_in and phi_out distinct.

@@ -98,14 +98,22 @@ const char* name(AdvectionScheme scheme) {
 void expectVelocityTwins(cuda::AdvectionWorkspace& workspace, const GridShape& shape,
                          unsigned seed) {
   const RandomVelocity in(shape, seed);
+  // Random first-order cells (MacCormack's fallback next to density jumps), and none.
+  std::mt19937 rng(seed + 2);
+  std::vector<unsigned char> flags(shape.cellCount());
+  for (unsigned char& f : flags) f = rng() % 4 == 0 ? 1 : 0;
   for (AdvectionScheme scheme : {AdvectionScheme::kSemiLagrangian, AdvectionScheme::kMacCormack}) {
     for (double dt : {kDt, -kDt}) {
-      MacOutput cpu_out(shape), gpu_out(shape);
-      cpu::advectVelocity(in.view(), cpu_out.view(), dt, scheme);
-      workspace.advectVelocity(in.view(), gpu_out.view(), dt, scheme);
-      for (int a = 0; a < shape.dim; ++a)
-        EXPECT_LE(relativeError(gpu_out.u[a], cpu_out.u[a]), kTolerance)
-            << name(scheme) << " dim " << shape.dim << " component " << a << " dt " << dt;
+      for (const unsigned char* first_order : {static_cast<const unsigned char*>(nullptr),
+                                               static_cast<const unsigned char*>(flags.data())}) {
+        MacOutput cpu_out(shape), gpu_out(shape);
+        cpu::advectVelocity(in.view(), cpu_out.view(), dt, scheme, first_order);
+        workspace.advectVelocity(in.view(), gpu_out.view(), dt, scheme, first_order);
+        for (int a = 0; a < shape.dim; ++a)
+          EXPECT_LE(relativeError(gpu_out.u[a], cpu_out.u[a]), kTolerance)
+              << name(scheme) << " dim " << shape.dim << " component " << a << " dt " << dt
+              << (first_order ? " with first-order cells" : "");
+      }
     }
   }
 }

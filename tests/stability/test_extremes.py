@@ -32,6 +32,8 @@ SHORT_RUN = 0.05  # a bubble of >= 2 cells radius over 3 frames (volume control 
 TINY_BUBBLE = 0.20  # radius 1.5 cells
 SWIRL = 0.15  # a 3 m/s swirl that stretches the bubble over 3 frames
 STATIC = 0.01  # a bubble at rest
+SWIRL_830_MLSLS = 0.05  # the mlsls bubble in a 3 m/s swirl over 12 frames at 48^2
+SWIRL_ENERGY = 2.5  # most substeps in a frame / substeps in the first frame (speed ratio)
 
 # A 2D air bubble rising in water, 24 x 24 cells of 1/24 m, 3 frames at 24 fps.
 RISING = {
@@ -173,6 +175,25 @@ class Extremes(unittest.TestCase):
                     substeps = report["frames"][0]["substeps"]
                     # 3 m/s, dx = 1/24, frame 1/24 s: about 3/cfl substeps in the first frame.
                     self.assertGreaterEqual(substeps, int(2.0 / cfl))
+
+    def test_swirl_at_density_ratio_830_keeps_its_energy(self):
+        # A 3 m/s swirl around an air bubble in water, no gravity, 48^2, 12 frames: kinetic
+        # energy cannot grow in a closed box, so neither can the CFL-bound substep count. Before
+        # MacCormack went first-order next to density jumps (core/flow/advection_kernels.h) the
+        # flow reached 47 m/s (95 substeps) and the mlsls bubble grew by 155%.
+        for tracker in ("levelset", "mlsls"):
+            with self.subTest(tracker=tracker):
+                doc = scene(**{"name": f"swirl830_{tracker}", "method/tracker": tracker,
+                               "gravity": [0, 0], "domain/resolution": 48,
+                               "time/frames": 12, "time/max_substeps": 2000,
+                               "velocity": {"initial": {
+                                   "x": "-3*sin(pi*x)^2*sin(2*pi*y)",
+                                   "y": "3*sin(pi*y)^2*sin(2*pi*x)"}}})
+                bound = SWIRL_830_MLSLS if tracker == "mlsls" else SWIRL
+                report = self.assert_stable(doc, bound)
+                substeps = [r["substeps"] for r in report["frames"]]
+                print(f"  swirl830_{tracker}: substeps {substeps}", file=sys.stderr)
+                self.assertLessEqual(max(substeps), SWIRL_ENERGY * substeps[0], substeps)
 
     def test_zero_gravity(self):
         report = self.assert_stable(scene(gravity=[0, 0], name="weightless"), STATIC)

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -401,6 +402,47 @@ TEST(AdvectionMacCormack, ComposesForwardAndBackwardSemiLagrangianSteps) {
   }
   EXPECT_GE(matching, phi.size() * 9 / 10) << matching << " of " << phi.size();
   EXPECT_NE(mac_cormack, forward);  // the correction is not zero
+}
+
+// A face touching a flagged cell (one of its two cells) takes the semi-Lagrangian value, every
+// other face the unflagged MacCormack value, bit for bit.
+TEST(AdvectionMacCormack, FlaggedCellsMakeTheirFacesFirstOrder) {
+  for (int dim : {2, 3}) {
+    const int n = dim == 3 ? 12 : 24;
+    const GridShape shape = makeShape(dim, n, 1.0 / n);
+    const MacArrays in(shape, {[](const Point& x) { return std::sin(9 * x[1]) + 0.5; },
+                               [](const Point& x) { return std::cos(11 * x[0]) - 0.2; },
+                               [](const Point& x) { return std::sin(7 * x[0] + 5 * x[1]); }});
+    std::vector<unsigned char> flags(shape.cellCount(), 0);
+    std::mt19937 random(7);
+    for (unsigned char& f : flags) f = random() % 5 == 0 ? 1 : 0;
+    const double dt = 0.8 / n;
+    MacArrays flagged(shape), plain(shape), first_order(shape);
+    cpu::advectVelocity(in.view(), flagged.mutableView(), dt, AdvectionScheme::kMacCormack,
+                        flags.data());
+    cpu::advectVelocity(in.view(), plain.mutableView(), dt, AdvectionScheme::kMacCormack);
+    cpu::advectVelocity(in.view(), first_order.mutableView(), dt, AdvectionScheme::kSemiLagrangian);
+    for (int a = 0; a < dim; ++a) {
+      std::size_t touching = 0, differing = 0;
+      forEachPoint(shape, a, [&](std::size_t f, const Point&, const std::array<int, 3>& face) {
+        bool touches = false;
+        for (int side : {-1, 0}) {
+          std::array<int, 3> c = face;
+          c[a] += side;
+          if (c[a] < 0 || c[a] >= shape.n[a]) continue;
+          const std::size_t cell =
+              static_cast<std::size_t>(c[0] + shape.n[0] * (c[1] + shape.n[1] * c[2]));
+          touches = touches || flags[cell];
+        }
+        const float expected = touches ? first_order.u[a][f] : plain.u[a][f];
+        EXPECT_EQ(flagged.u[a][f], expected) << "dim " << dim << " axis " << a << " face " << f;
+        touching += touches ? 1 : 0;
+        differing += first_order.u[a][f] != plain.u[a][f] ? 1 : 0;
+      });
+      EXPECT_GT(touching, 0u);
+      EXPECT_GT(differing, flagged.u[a].size() / 2);  // the two schemes differ: the test can fail
+    }
+  }
 }
 
 // ---- argument checks -----------------------------------------------------------------------
