@@ -1,10 +1,16 @@
 // \brief Interface-face curvature from the MLS particles (METHOD.md §5): at a face between cells
-// of regions a (low side) and b (high side), x_θ = (1−θ)x_lo + θx_hi; κ_a and κ_b are the
-// curvatures of the MLS fits at the particles of E_a and E_b closest to x_θ, evaluated at x_θ's
-// projection onto each fit; the face gets ½(κ_b − κ_a) (the jump's sign convention of the
-// level-set twin, cpu/tracking/levelset_curvature.cpp, which also serves as the fallback when a
-// region has no particle near x_θ).
+// of regions a (low side) and b (high side), x_θ = (1−θ)x_lo + θx_hi; κ_a and κ_b are averages of
+// the curvatures of the MLS fits of the particles of E_a and E_b within Δx of x_θ, each at its
+// own particle, weighted (1 − d²/Δx²)³ by the distance d to x_θ; the face gets ½(κ_b − κ_a) (the
+// jump's sign convention of the level-set twin, cpu/tracking/levelset_curvature.cpp). Where the
+// paper evaluates the fit of the one particle closest to x_θ, and with its quadratic fit: the
+// fits are circle-consistent (cpu/tracking/mls_surface.h, no t⁴ bias) and averaged, which took
+// the static drop's spurious currents (La = 12000, 32², τ ≈ 0.1) from 1.3e-3 to 1.2e-5
+// (docs/validation.md). Averaging over 2Δx smooths more on a circle but lets grid-scale waves
+// grow in the static drop (their capillary restoring force is smoothed away). Without a
+// particle within Δx, the closest within the band; without one there, the level-set curvature.
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "cpu/flow/face_density.h"
@@ -21,8 +27,11 @@ struct InterfaceFace {
   std::size_t face;
   Index<D> lo, hi;
   Vec<D> x_theta;
-  int region[2];            // low side, high side
-  std::int64_t closest[2];  // particle of each region nearest x_θ, or -1
+  int region[2];  // low side, high side
+  // Particles of each region whose curvatures are averaged, with their weights; empty: none
+  // within the band (the level-set fallback).
+  std::vector<std::uint32_t> near[2];
+  std::vector<double> weight[2];
 };
 
 }  // namespace
@@ -46,49 +55,67 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
       const int a = in.chi(lo), b = in.chi(hi);
       if (a == b) continue;
       const double theta = interfaceFraction(in.phi_global(lo), in.phi_global(hi));
-      faces.push_back({axis,
-                       f,
-                       lo,
-                       hi,
-                       (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi),
-                       {a, b},
-                       {-1, -1}});
+      InterfaceFace<D> face;
+      face.axis = axis;
+      face.face = f;
+      face.lo = lo;
+      face.hi = hi;
+      face.x_theta = (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi);
+      face.region[0] = a;
+      face.region[1] = b;
+      faces.push_back(std::move(face));
     }
   }
   std::vector<NeighbourGrid<D>> bins;
   bins.reserve(state.particles.size());
   for (const ParticleSet<D>& set : state.particles) bins.emplace_back(grid, set.position);
 
+  const double r_avg = dx;
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(faces.size());
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t k = 0; k < count; ++k) {
     InterfaceFace<D>& face = faces[static_cast<std::size_t>(k)];
-    for (int side = 0; side < 2; ++side)
-      face.closest[side] = bins[static_cast<std::size_t>(face.region[side])].closest(
-          face.x_theta, static_cast<double>(in.band));
+    for (int side = 0; side < 2; ++side) {
+      const NeighbourGrid<D>& b = bins[static_cast<std::size_t>(face.region[side])];
+      b.forEachWithin(face.x_theta, r_avg, [&](std::uint32_t q, double d2) {
+        face.near[side].push_back(q);
+        face.weight[side].push_back(std::pow(1.0 - d2 / (r_avg * r_avg), 3));
+      });
+      if (face.near[side].empty()) {
+        const std::int64_t q = b.closest(face.x_theta, static_cast<double>(in.band));
+        if (q >= 0) {
+          face.near[side].push_back(static_cast<std::uint32_t>(q));
+          face.weight[side].push_back(1.0);
+        }
+      }
+    }
   }
   // One fit per distinct (region, particle).
   std::vector<std::vector<std::int32_t>> slot(state.particles.size());
   std::vector<std::pair<int, std::size_t>> fitted;
   for (InterfaceFace<D>& face : faces)
     for (int side = 0; side < 2; ++side) {
-      if (face.closest[side] < 0) continue;
       std::vector<std::int32_t>& s = slot[static_cast<std::size_t>(face.region[side])];
-      if (s.empty())
-        s.assign(state.particles[static_cast<std::size_t>(face.region[side])].size(), -1);
-      std::int32_t& k = s[static_cast<std::size_t>(face.closest[side])];
-      if (k < 0) {
-        k = static_cast<std::int32_t>(fitted.size());
-        fitted.emplace_back(face.region[side], static_cast<std::size_t>(face.closest[side]));
+      for (std::uint32_t q : face.near[side]) {
+        if (s.empty())
+          s.assign(state.particles[static_cast<std::size_t>(face.region[side])].size(), -1);
+        std::int32_t& k = s[q];
+        if (k < 0) {
+          k = static_cast<std::int32_t>(fitted.size());
+          fitted.emplace_back(face.region[side], q);
+        }
       }
     }
-  std::vector<MlsFit<D>> fits(fitted.size());
+  // Each fit's curvature at its own particle.
+  std::vector<double> own(fitted.size());
+  const double r_mls = this->settings_.mls_radius * dx;
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(fitted.size()); ++k) {
     const auto [region, p] = fitted[static_cast<std::size_t>(k)];
-    fits[static_cast<std::size_t>(k)] =
-        fitMls(state.particles[static_cast<std::size_t>(region)],
-               bins[static_cast<std::size_t>(region)], p, this->settings_.mls_radius * dx, dx);
+    const ParticleSet<D>& set = state.particles[static_cast<std::size_t>(region)];
+    const MlsFit<D> fit = fitMls(set, bins[static_cast<std::size_t>(region)], p, r_mls, dx,
+                                 MlsModel::kCircleConsistent);
+    own[static_cast<std::size_t>(k)] = projectOntoMls(fit, set.position[p]).curvature;
   }
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t k = 0; k < count; ++k) {
@@ -96,10 +123,14 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
     double kappa[2];
     for (int side = 0; side < 2; ++side) {
       const std::size_t region = static_cast<std::size_t>(face.region[side]);
-      if (face.closest[side] >= 0) {
-        const MlsFit<D>& fit = fits[static_cast<std::size_t>(
-            slot[region][static_cast<std::size_t>(face.closest[side])])];
-        kappa[side] = projectOntoMls(fit, face.x_theta).curvature;
+      if (!face.near[side].empty()) {
+        double sum = 0.0, total = 0.0;
+        for (std::size_t n = 0; n < face.near[side].size(); ++n) {
+          sum += face.weight[side][n] *
+                 own[static_cast<std::size_t>(slot[region][face.near[side][n]])];
+          total += face.weight[side][n];
+        }
+        kappa[side] = sum / total;
       } else {
         kappa[side] = levelSetCurvature(in.phi[region], grid, side == 0 ? face.lo : face.hi);
       }

@@ -40,7 +40,18 @@ Eigen::Matrix<double, MlsFit<D>::kBasis, 1> basis(const typename MlsFit<D>::Tang
   return b;
 }
 
-// h, ∇h and ∇∇h of the fit at s (appendix A.2), in scaled coordinates.
+// Half the mean of the second derivatives of P = β·b: c of the circle z = c(|ξ⊤|² + z²).
+template <int D>
+double meanQuadraticCoefficient(const Eigen::Matrix<double, MlsFit<D>::kBasis, 1>& b) {
+  if constexpr (D == 2) {
+    return b[2];
+  } else {
+    return 0.5 * (b[3] + b[5]);
+  }
+}
+
+// h, ∇h and ∇∇h of the fit at s (appendix A.2), in scaled coordinates; with the circle term,
+// of h = P + e·P².
 template <int D>
 void heightDerivatives(const MlsFit<D>& fit, const typename MlsFit<D>::Tangent& s, double& h,
                        typename MlsFit<D>::Tangent& g,
@@ -54,6 +65,12 @@ void heightDerivatives(const MlsFit<D>& fit, const typename MlsFit<D>::Tangent& 
     g[0] = b[1] + 2 * b[3] * s[0] + b[4] * s[1];
     g[1] = b[2] + b[4] * s[0] + 2 * b[5] * s[1];
     hessian << 2 * b[3], b[4], b[4], 2 * b[5];
+  }
+  if (fit.circle != 0.0) {
+    const double e = fit.circle, factor = 1 + 2 * e * h;
+    hessian = factor * hessian + 2 * e * g * g.transpose();
+    g *= factor;
+    h += e * h * h;
   }
 }
 
@@ -108,7 +125,7 @@ std::vector<typename MlsFit<D>::Tangent> tangentialHull(
 
 template <int D>
 MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, std::size_t p,
-                 double radius, double dx) {
+                 double radius, double dx, MlsModel model) {
   using Tangent = typename MlsFit<D>::Tangent;
   constexpr int kBasis = MlsFit<D>::kBasis;
   MlsFit<D> fit;
@@ -148,6 +165,18 @@ MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, 
     if (qr.rank() < columns) continue;
     fit.beta.head(columns) = qr.solve(rhs);
     fit.degree = columns == kBasis ? 2 : 1;
+    if (model == MlsModel::kCircleConsistent && fit.degree == 2) {
+      // Fixed point on P = h − e·h², e from the previous P: the correction is O((r/R)²), so
+      // each pass gains that factor; three reach double precision for r_MLS/R ≤ 1/2.
+      for (int pass = 0; pass < 3; ++pass) {
+        fit.circle = meanQuadraticCoefficient<D>(fit.beta);
+        for (int i = 0; i < count; ++i) {
+          const double h = height[static_cast<std::size_t>(i)];
+          rhs[i] = std::sqrt(weight[static_cast<std::size_t>(i)]) * (h - fit.circle * h * h);
+        }
+        fit.beta = qr.solve(rhs);
+      }
+    }
     return fit;
   }
   fit.degree = 0;
@@ -209,9 +238,9 @@ MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x) {
 }
 
 template MlsFit<2> fitMls<2>(const ParticleSet<2>&, const NeighbourGrid<2>&, std::size_t, double,
-                             double);
+                             double, MlsModel);
 template MlsFit<3> fitMls<3>(const ParticleSet<3>&, const NeighbourGrid<3>&, std::size_t, double,
-                             double);
+                             double, MlsModel);
 template MlsProjection<2> projectOntoMls<2>(const MlsFit<2>&, const Vec<2>&);
 template MlsProjection<3> projectOntoMls<3>(const MlsFit<3>&, const Vec<3>&);
 

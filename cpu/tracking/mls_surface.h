@@ -25,9 +25,10 @@ struct MlsFit {
   Eigen::Matrix<double, D, D> frame;      // columns: tangents, then n_p
   Eigen::Matrix<double, kBasis, 1> beta;  // h in units of scale (ξ/scale)
   double scale = 1.0;                     // Δx: coordinates are ξ / scale
-  int degree = -1;                        // 2 quadratic, 1 linear, 0 plane; -1 none
-  int neighbours = 0;                     // particles the fit used
-  std::vector<Tangent> hull;              // convex hull of the neighbours' ξ⊤/scale
+  double circle = 0.0;  // e of the circle-consistent model h = P + e·P² (scaled), 0: plain P
+  int degree = -1;      // 2 quadratic, 1 linear, 0 plane; -1 none
+  int neighbours = 0;   // particles the fit used
+  std::vector<Tangent> hull;  // convex hull of the neighbours' ξ⊤/scale
 
   bool valid() const { return degree >= 0; }
 };
@@ -42,12 +43,22 @@ struct MlsProjection {
   bool clamped;      // the tangential adjustment (appendix B eq. 3) bound the solution
 };
 
+// Which surface the fit models.
+enum class MlsModel {
+  kQuadratic,  // the appendix's h = P(ξ⊤) = β·b: reproduces a quadratic exactly
+  // h = P + e·h² with e = half the mean of P's second derivatives, fitted by a fixed point on
+  // P = h − e·h²: reproduces a circle or sphere exactly (z = c(|ξ⊤|² + z²)), where the
+  // quadratic's curvature is biased by +0.11·(r_MLS/R)² (its fit of the circle's t⁴ term;
+  // docs/validation/curvature_circle.md). Evaluated as h ≈ P + e·P².
+  kCircleConsistent,
+};
+
 // Fits the MLS surface at particle p of `set` over the neighbours within `radius` (r_MLS).
 // Falls back to a linear fit, then to the tangent plane of n_p, when the neighbours cannot
 // determine a quadratic (too few, or rank-deficient).
 template <int D>
 MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, std::size_t p,
-                 double radius, double dx);
+                 double radius, double dx, MlsModel model = MlsModel::kQuadratic);
 
 // Closest point of the fit to x (Newton, ≤ 20 iterations, with the tangential clamp).
 template <int D>

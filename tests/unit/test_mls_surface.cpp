@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <type_traits>
 
 #include "cpu/tracking/mls_surface.h"
 #include "cpu/tracking/mlsls_tracker.h"
@@ -29,6 +30,49 @@ RegionalLevelSet<D> sphereLevelSet(const Grid<D>& grid, const Vec<D>& centre, do
 template <int D>
 Grid<D> unitGrid(int n) {
   return Grid<D>(Vec<D>::Zero(), 1.0 / n, Index<D>::Constant(n));
+}
+
+// Particles exactly on a circle (2D) or sphere (3D) of radius R = 6Δx, random orientation.
+template <int D>
+ParticleSet<D> particlesOnSphere(const Vec<D>& centre, double radius, int count,
+                                 std::mt19937& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  ParticleSet<D> set;
+  for (int k = 0; k < count; ++k) {
+    Vec<D> dir;
+    for (int a = 0; a < D; ++a) dir[a] = normal(rng);
+    dir.normalize();
+    set.add(centre + radius * dir, dir);
+  }
+  return set;
+}
+
+// The circle-consistent model reproduces a circle and a sphere (curvature and position), where
+// the appendix's quadratic is biased by its fit of the t⁴ term (about +0.11 (r_MLS/R)²).
+TEST(TestMlsSurface, CircleConsistentFitReproducesCirclesAndSpheres) {
+  std::mt19937 rng(11);
+  const double dx = 1.0 / 32, radius = 6 * dx;
+  auto check = [&](auto dimension) {
+    constexpr int D = decltype(dimension)::value;
+    const Grid<D> grid(Vec<D>::Zero(), dx, Index<D>::Constant(32));
+    const Vec<D> centre = Vec<D>::Constant(0.5);
+    const ParticleSet<D> set = particlesOnSphere<D>(centre, radius, D == 2 ? 400 : 6000, rng);
+    const NeighbourGrid<D> bins(grid, set.position);
+    const double exact = (D - 1) / radius;
+    for (std::size_t p = 0; p < 20; ++p) {
+      const Vec<D> x = set.position[p] + 0.3 * dx * set.normal[p];
+      const MlsProjection<D> circle =
+          projectOntoMls(fitMls(set, bins, p, 2 * dx, dx, MlsModel::kCircleConsistent), x);
+      const MlsProjection<D> quadratic = projectOntoMls(fitMls(set, bins, p, 2 * dx, dx), x);
+      EXPECT_NEAR(circle.curvature, exact, 1e-6 * exact) << "D " << D << " particle " << p;
+      EXPECT_NEAR((circle.point - centre).norm(), radius, 1e-6 * dx);
+      EXPECT_NEAR(circle.distance, 0.3 * dx, 1e-6 * dx);
+      // The quadratic's bias, for contrast: the test would not tell the models apart otherwise.
+      EXPECT_GT(quadratic.curvature - exact, 2e-3 * exact) << "D " << D << " particle " << p;
+    }
+  };
+  check(std::integral_constant<int, 2>());
+  check(std::integral_constant<int, 3>());
 }
 
 TEST(TestMlsSurface, FitReproducesAnExactQuadratic2D) {

@@ -1,8 +1,8 @@
 // Curvature of a circle (REFERENCES.md §3, the seed's appendix E, issue #4): the CI variant of
-// tools/study_curvature.py at R/Δx = 8, the first cases of the study's sweep. The MLS curvature
-// the product uses (particles seeded as a run seeds them) misses the issue's target (max
-// relative error ≤ 1e-2: the study measures 1.17e-2 over 20 cases), so its bounds guard the
-// measured level; the fit's own error (particles on the exact circle) meets the target.
+// tools/study_curvature.py at R/Δx = 8, the first cases of the study's sweep, against the issue's
+// targets at R/Δx = 8: MLS below the level set, max relative error ≤ 1e-2. The product's MLS
+// curvature uses the circle-consistent fit (cpu/tracking/mls_surface.h), exact on particles on
+// the circle; the remaining error is the particles' (seeded from the grid's φ).
 // A broken fit (linear fallback: κ = 0; wrong weights or frame) fails by an order of magnitude.
 #include <gtest/gtest.h>
 
@@ -60,14 +60,12 @@ TEST(TestCurvatureCircle, MlsCurvatureAtEightCellsPerRadius) {
       m.levelset.size(), ls.mean, ls.max, seeded.mean, seeded.max, exact.mean, exact.max,
       exact.std);
   ASSERT_GT(m.seeded.size(), 250u);  // ≈ 8 R/Δx interface faces per case
-  // The fit's own error (particles on the circle): the quadratic's truncation bias
-  // (6/13)(Δx/R)² ≈ 7.2e-3, orientation-free (study: std 4.4e-4). Issue #4 target: max ≤ 1e-2.
-  EXPECT_LE(exact.max, 1e-2);
-  EXPECT_LT(exact.std, 1e-3);
-  // The product's MLS curvature: a regression guard at the measured level (study, 20 cases:
-  // mean 6.9e-3, max 1.17e-2), not the target (docs/validation.md reports the gap).
-  EXPECT_LT(seeded.mean, 8e-3);
-  EXPECT_LT(seeded.max, 1.4e-2);
+  // The fit's own error (particles on the circle): none but rounding (study: 0 in float).
+  EXPECT_LE(exact.max, 1e-4);
+  // The product's MLS curvature: the issue's targets (study, 20 cases: mean 7.5e-4, max 3.6e-3;
+  // the level set's mean 2.2e-3).
+  EXPECT_LE(seeded.max, 1e-2);
+  EXPECT_LT(seeded.mean, ls.mean);
   // The level-set baseline on the exact signed distance (study: mean 2.2e-3, max 5.1e-3).
   EXPECT_LT(ls.max, 6e-3);
 }
