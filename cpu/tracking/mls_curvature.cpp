@@ -28,10 +28,6 @@ struct InterfaceFace {
   Index<D> lo, hi;
   Vec<D> x_theta;
   int region[2];  // low side, high side
-  // Particles of each region whose curvatures are averaged, with their weights; empty: none
-  // within the band (the level-set fallback).
-  std::vector<std::uint32_t> near[2];
-  std::vector<double> weight[2];
 };
 
 }  // namespace
@@ -44,6 +40,7 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
   if (state.interface_curvature.grid().cellCount() != grid.cellCount())
     state.interface_curvature = MacField<D>(grid);
   std::vector<InterfaceFace<D>> faces;
+  std::vector<char> touched(state.particles.size(), 0);
   for (int axis = 0; axis < D; ++axis) {
     std::vector<float>& out = state.interface_curvature.component(axis);
     std::fill(out.begin(), out.end(), 0.0f);
@@ -55,82 +52,54 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
       const int a = in.chi(lo), b = in.chi(hi);
       if (a == b) continue;
       const double theta = interfaceFraction(in.phi_global(lo), in.phi_global(hi));
-      InterfaceFace<D> face;
-      face.axis = axis;
-      face.face = f;
-      face.lo = lo;
-      face.hi = hi;
-      face.x_theta = (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi);
-      face.region[0] = a;
-      face.region[1] = b;
-      faces.push_back(std::move(face));
+      faces.push_back({axis,
+                       f,
+                       lo,
+                       hi,
+                       (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi),
+                       {a, b}});
+      touched[static_cast<std::size_t>(a)] = touched[static_cast<std::size_t>(b)] = 1;
     }
   }
+  // Each particle's curvature: its own circle-consistent fit, at itself (regions on a face only).
   std::vector<NeighbourGrid<D>> bins;
   bins.reserve(state.particles.size());
-  for (const ParticleSet<D>& set : state.particles) bins.emplace_back(grid, set.position);
+  std::vector<std::vector<double>> own(state.particles.size());
+  const double r_mls = this->settings_.mls_radius * dx;
+  for (std::size_t region = 0; region < state.particles.size(); ++region) {
+    const ParticleSet<D>& set = state.particles[region];
+    static const std::vector<Vec<D>> kNone;  // NeighbourGrid keeps a pointer to its positions
+    bins.emplace_back(grid, touched[region] ? set.position : kNone);
+    if (!touched[region]) continue;
+    own[region].resize(set.size());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(set.size()); ++p) {
+      const std::size_t q = static_cast<std::size_t>(p);
+      const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsModel::kCircleConsistent);
+      own[region][q] = projectOntoMls(fit, set.position[q]).curvature;
+    }
+  }
 
   const double r_avg = dx;
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(faces.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t k = 0; k < count; ++k) {
-    InterfaceFace<D>& face = faces[static_cast<std::size_t>(k)];
-    for (int side = 0; side < 2; ++side) {
-      const NeighbourGrid<D>& b = bins[static_cast<std::size_t>(face.region[side])];
-      b.forEachWithin(face.x_theta, r_avg, [&](std::uint32_t q, double d2) {
-        face.near[side].push_back(q);
-        face.weight[side].push_back(std::pow(1.0 - d2 / (r_avg * r_avg), 3));
-      });
-      if (face.near[side].empty()) {
-        const std::int64_t q = b.closest(face.x_theta, static_cast<double>(in.band));
-        if (q >= 0) {
-          face.near[side].push_back(static_cast<std::uint32_t>(q));
-          face.weight[side].push_back(1.0);
-        }
-      }
-    }
-  }
-  // One fit per distinct (region, particle).
-  std::vector<std::vector<std::int32_t>> slot(state.particles.size());
-  std::vector<std::pair<int, std::size_t>> fitted;
-  for (InterfaceFace<D>& face : faces)
-    for (int side = 0; side < 2; ++side) {
-      std::vector<std::int32_t>& s = slot[static_cast<std::size_t>(face.region[side])];
-      for (std::uint32_t q : face.near[side]) {
-        if (s.empty())
-          s.assign(state.particles[static_cast<std::size_t>(face.region[side])].size(), -1);
-        std::int32_t& k = s[q];
-        if (k < 0) {
-          k = static_cast<std::int32_t>(fitted.size());
-          fitted.emplace_back(face.region[side], q);
-        }
-      }
-    }
-  // Each fit's curvature at its own particle.
-  std::vector<double> own(fitted.size());
-  const double r_mls = this->settings_.mls_radius * dx;
-#pragma omp parallel for schedule(dynamic, 64)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(fitted.size()); ++k) {
-    const auto [region, p] = fitted[static_cast<std::size_t>(k)];
-    const ParticleSet<D>& set = state.particles[static_cast<std::size_t>(region)];
-    const MlsFit<D> fit = fitMls(set, bins[static_cast<std::size_t>(region)], p, r_mls, dx,
-                                 MlsModel::kCircleConsistent);
-    own[static_cast<std::size_t>(k)] = projectOntoMls(fit, set.position[p]).curvature;
-  }
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t k = 0; k < count; ++k) {
     const InterfaceFace<D>& face = faces[static_cast<std::size_t>(k)];
     double kappa[2];
     for (int side = 0; side < 2; ++side) {
       const std::size_t region = static_cast<std::size_t>(face.region[side]);
-      if (!face.near[side].empty()) {
-        double sum = 0.0, total = 0.0;
-        for (std::size_t n = 0; n < face.near[side].size(); ++n) {
-          sum += face.weight[side][n] *
-                 own[static_cast<std::size_t>(slot[region][face.near[side][n]])];
-          total += face.weight[side][n];
-        }
+      double sum = 0.0, total = 0.0;
+      bins[region].forEachWithin(face.x_theta, r_avg, [&](std::uint32_t q, double d2) {
+        const double w = std::pow(1.0 - d2 / (r_avg * r_avg), 3);
+        sum += w * own[region][q];
+        total += w;
+      });
+      if (total > 0) {
         kappa[side] = sum / total;
+      } else if (const std::int64_t q =
+                     bins[region].closest(face.x_theta, static_cast<double>(in.band));
+                 q >= 0) {
+        kappa[side] = own[region][static_cast<std::size_t>(q)];
       } else {
         kappa[side] = levelSetCurvature(in.phi[region], grid, side == 0 ? face.lo : face.hi);
       }
