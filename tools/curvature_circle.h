@@ -38,8 +38,9 @@ struct CircleCase {
   double offset[3] = {0, 0, 0};  // centre offset, in cells
   std::uint64_t seed = 1;        // the scene seed: the particles' sampling phase
   int dimension = 2;
-  int cycles = 0;  // particle-to-grid + grid-to-particle passes before measuring (MLSLS)
-  bool exact_particles = false;  // move the seeded particles radially onto the exact circle
+  int cycles = 0;            // particle-to-grid + grid-to-particle passes before measuring (MLSLS)
+  bool grid_seeded = false;  // seed on the grid's φ only, as reseeding does mid-run (no snapping
+                             // onto the scene's exact shape)
 };
 
 // Case k of the sweep at R/Δx = ratio: a uniform centre offset in [−½, ½)Δx per axis and a
@@ -133,14 +134,13 @@ CircleCurvatures measureCircle(const Scene& scene, const CircleCase& c) {
   cpu::LevelSetCurvature<D>().run(state, 0.0);
   out.levelset = faceCurvatures(state, centre, radius, bubble);
   const cpu::MlslsSettings settings = cpu::MlslsSettings::fromScene(scene);
-  cpu::ParticleAdvection<D>(settings).initialize(state);  // seeds E_i (paper §4.2.3)
-  if (c.exact_particles)  // appendix E's sampling: on the circle, exact normals
-    for (ParticleSet<D>& set : state.particles)
-      for (std::size_t p = 0; p < set.size(); ++p) {
-        const Vec<D> d = (set.position[p] - centre).normalized();
-        set.position[p] = centre + radius * d;
-        set.normal[p] = set.normal[p].dot(d) > 0 ? d : Vec<D>(-d);
-      }
+  // Seeds E_i (paper §4.2.3) as a run does: on φ_i, then onto the scene's exact shapes.
+  cpu::ExactDistance<D> exact;
+  if (!c.grid_seeded)
+    exact = [&scene](int region, const Vec<D>& x) {
+      return initialSignedDistance<D>(scene, region, x);
+    };
+  cpu::ParticleAdvection<D>(settings, exact).initialize(state);
   for (int k = 0; k < c.cycles; ++k) {
     cpu::ParticleToGrid<D>(settings).run(state, 0.0);
     cpu::GridToParticle<D>(settings).run(state, 0.0);

@@ -6,11 +6,11 @@
 // configs/validation/curvature_circle.json; the sweep is given on the command line.
 //
 //   study_curvature [--scene FILE] [--ratios 4,6,8,12,16,24,32] [--offsets 20] [--seed N]
-//                   [--dimension 2] [--cycles 0] [--exact-particles 0] [--out FILE.csv]
+//                   [--dimension 2] [--cycles 0] [--grid-seeded 0] [--out FILE.csv]
 //
 // --cycles N: N particle-to-grid + grid-to-particle passes first (the state of a running
-// simulation); --exact-particles 1: the seeded particles moved onto the exact circle with exact
-// normals (appendix E's sampling; separates the fit's error from the seeding's).
+// simulation); --grid-seeded 1: the particles seeded on the grid's φ only, as reseeding places
+// them mid-run (a run seeds them onto the scene's exact shape at t = 0).
 //
 // CSV: tracker,dimension,R_over_dx,offset,axis,angle_deg,kappa,exact,rel_error, one row per
 // interface face; on stdout a summary per tracker and R/Δx, and the particles' largest distance
@@ -37,7 +37,7 @@ struct Options {
   long seed = -1;  // -1: the scene's seed
   int dimension = 2;
   int cycles = 0;
-  bool exact_particles = false;
+  bool grid_seeded = false;
   std::string out;
 };
 
@@ -45,7 +45,7 @@ struct Options {
   std::fprintf(stderr,
                "study_curvature: %s\nusage: study_curvature [--scene FILE] [--ratios "
                "4,6,8,12,16,24,32] [--offsets 20] [--seed N] [--dimension 2|3] [--cycles 0] "
-               "[--exact-particles 0|1] [--out FILE.csv]\n",
+               "[--grid-seeded 0|1] [--out FILE.csv]\n",
                why.c_str());
   std::exit(2);
 }
@@ -71,8 +71,8 @@ Options parse(int argc, char** argv) {
       if (o.dimension != 2 && o.dimension != 3) usage("--dimension is 2 or 3");
     } else if (arg == "--cycles") {
       o.cycles = std::max(0, std::stoi(value));
-    } else if (arg == "--exact-particles") {
-      o.exact_particles = value == "1";
+    } else if (arg == "--grid-seeded") {
+      o.grid_seeded = value == "1";
     } else if (arg == "--out") {
       o.out = value;
     } else {
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < options.offsets; ++k) {
       study::CircleCase c = study::randomCircleCase(seed, options.ratios[r], k, options.dimension);
       c.cycles = options.cycles;
-      c.exact_particles = options.exact_particles;
+      c.grid_seeded = options.grid_seeded;
       const Scene scene = study::circleScene(base, c);
       const study::CircleCurvatures m =
           c.dimension == 2 ? study::measureCircle<2>(scene, c) : study::measureCircle<3>(scene, c);

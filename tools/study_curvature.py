@@ -6,15 +6,17 @@ configs/validation/curvature_circle.json: for each R/dx, --offsets random cases 
 offset, particle sampling seed), the per-interface-face curvature of the `levelset` and `mlsls`
 trackers' interface_curvature stages against the exact 1/R. Three MLS variants:
 
-  seeded   the particles as a run seeds them (n_seed per interface cell, projected onto the
-           exact signed distance by Catmull-Rom interpolation): what the product uses at t = 0
-  exact    the same particles moved radially onto the exact circle, exact normals (appendix E's
-           sampling; isolates the MLS fit's own error)
+  seeded   the particles as a run seeds them at t = 0 (n_seed per interface cell, projected onto
+           the Catmull-Rom interpolant of the sampled signed distance, then onto the scene's
+           exact shape): on the circle, appendix E's sampling
+  grid     seeded on the grid's φ only, as reseeding places new particles mid-run (up to
+           ~Δx⁴/R³ off the circle): the MLS estimator on realistic particles; the targets are
+           judged on it
   cycled   seeded, then one particle-to-grid + grid-to-particle pass (a running simulation)
 
 The level set is the exact signed distance, curvature by central differences (REFERENCES.md §3).
 The same for a sphere (3D, the stages' mean curvature convention: sum of the principal
-curvatures, exact 2/R) at --ratios-3d with --offsets-3d cases (seeded and exact only; "" skips).
+curvatures, exact 2/R) at --ratios-3d with --offsets-3d cases (seeded and grid only; "" skips).
 Writes <out>/curvature_circle.csv (summary per dimension, tracker, variant, R/dx), .md and .png.
 
 usage: study_curvature.py STUDY_CURVATURE [--ratios 4,6,8,12,16,24,32] [--offsets 20]
@@ -35,7 +37,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "configs", "validation", "curvature_circle.json")
-VARIANTS = {"seeded": [], "exact": ["--exact-particles", "1"], "cycled": ["--cycles", "1"]}
+VARIANTS = {"seeded": [], "grid": ["--grid-seeded", "1"], "cycled": ["--cycles", "1"]}
 TARGET_RATIO, TARGET_MAX = 8, 1e-2  # issue #4: max relative error <= 1e-2 at R/dx = 8
 
 
@@ -101,13 +103,20 @@ def orders(summary, key):
     result = {}
     for series in {(s["dimension"], s["tracker"], s["variant"]) for s in summary}:
         pts = [(s["R_over_dx"], s[key]) for s in summary
-               if (s["dimension"], s["tracker"], s["variant"]) == series]
+               if (s["dimension"], s["tracker"], s["variant"]) == series and s[key] > 0]
+        if len(pts) < 2 or max(p[1] for p in pts) < 1e-5:  # exact up to rounding
+            result[series] = float("nan")
+            continue
         x, y = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])
         result[series] = -np.polyfit(x, y, 1)[0]
     return result
 
 
-SERIES = [("levelset", "exact_sdf"), ("mlsls", "seeded"), ("mlsls", "exact"), ("mlsls", "cycled")]
+SERIES = [("levelset", "exact_sdf"), ("mlsls", "seeded"), ("mlsls", "grid"), ("mlsls", "cycled")]
+
+
+def order_text(value):
+    return "— (exact to 1e-5)" if math.isnan(value) else f"{value:.2f}"
 
 
 def table(summary, dimension):
@@ -124,17 +133,18 @@ def table(summary, dimension):
     mean_order, max_order = orders(summary, "mean"), orders(summary, "max")
     lines += ["", "Observed order (least-squares slope over all R/Δx):", "",
               "| tracker (variant) | mean error | max error |", "|---|---|---|"]
-    lines += [f"| {tr} ({var}) | {mean_order[(dimension, tr, var)]:.2f} | "
-              f"{max_order[(dimension, tr, var)]:.2f} |"
+    lines += [f"| {tr} ({var}) | {order_text(mean_order[(dimension, tr, var)])} | "
+              f"{order_text(max_order[(dimension, tr, var)])} |"
               for tr, var in SERIES if (dimension, tr, var) in mean_order]
     return lines
 
 
 def targets(summary):
-    """Issue #4's targets, judged on the 2D MLS curvature the product uses (seeded)."""
+    """Issue #4's targets, judged on the 2D MLS curvature of grid-seeded particles (the seeded
+    ones lie on the circle: rounding only)."""
     by = {(s["tracker"], s["variant"], s["R_over_dx"]): s for s in summary if s["dimension"] == 2}
     ratios = sorted({r for _, _, r in by})
-    mls = [by[("mlsls", "seeded", r)] for r in ratios]
+    mls = [by[("mlsls", "grid", r)] for r in ratios]
     ls = [by[("levelset", "exact_sdf", r)] for r in ratios]
     below = [f"{r:g}" for r, m, l in zip(ratios, mls, ls) if m["mean"] < l["mean"]]
     below_max = [f"{r:g}" for r, m, l in zip(ratios, mls, ls) if m["max"] < l["max"]]
@@ -143,16 +153,16 @@ def targets(summary):
              f" (mean error below at R/Δx = {', '.join(below) or 'none'}, max error below at "
              f"{', '.join(below_max) or 'none'}; MLS mean / level-set mean = "
              f"{min(factor):.1f} to {max(factor):.1f})."]
-    for var in ("seeded", "exact", "cycled"):
+    for var in ("grid", "seeded", "cycled"):
         s = by.get(("mlsls", var, float(TARGET_RATIO)))
         if s:
             lines.append(f"- max relative error ≤ {TARGET_MAX:g} at R/Δx = {TARGET_RATIO} "
                          f"({var}): **{'met' if s['max'] <= TARGET_MAX else 'missed'}** "
                          f"({s['max']:.3e}).")
     decreasing = all(a["mean"] > b["mean"] and a["max"] > b["max"] for a, b in zip(mls, mls[1:]))
-    order = orders(summary, "mean")[(2, "mlsls", "seeded")]
-    order_max = orders(summary, "max")[(2, "mlsls", "seeded")]
-    lines.append(f"- decreasing trend (mean and max, seeded): "
+    order = orders(summary, "mean")[(2, "mlsls", "grid")]
+    order_max = orders(summary, "max")[(2, "mlsls", "grid")]
+    lines.append(f"- decreasing trend (mean and max, grid): "
                  f"**{'met' if decreasing else 'missed'}** (order {order:.2f} mean, "
                  f"{order_max:.2f} max).")
     return lines
@@ -183,15 +193,16 @@ def write_outputs(summary, args, commands, machine):
               "that within 15° of an axis (orientation sensitivity; in 3D of the azimuth only).", "",
               f"## Circle (2D, κ_exact = 1/R, {args.offsets} cases per R/Δx)", ""]
     lines += table(summary, 2)
-    lines += ["", "Targets (issue #4), for the product's MLS curvature (`mlsls`, seeded):", ""]
+    lines += ["", "Targets (issue #4), for the product's MLS curvature (`mlsls`) on grid-seeded "
+              "particles:", ""]
     lines += targets(summary)
     lines += ["", "The particles the MLS fits use (largest over all cases): distance from the "
               "circle |‖x − c‖ − R|/Δx and angle of the normal from the exact one (radians); "
-              "exact: 0 by construction.", "",
-              "| R/Δx | seeded: position | normal | cycled: position | normal |",
+              "seeded: on the circle.", "",
+              "| R/Δx | grid: position | normal | cycled: position | normal |",
               "|---|---|---|---|---|"]
     for s in summary:
-        if (s["dimension"], s["tracker"], s["variant"]) == (2, "mlsls", "seeded"):
+        if (s["dimension"], s["tracker"], s["variant"]) == (2, "mlsls", "grid"):
             c = next((t for t in summary if (t["dimension"], t["variant"], t["R_over_dx"])
                       == (2, "cycled", s["R_over_dx"])), None)
             cells = [f"{s['particle_position_error_dx']:.2e}",
@@ -213,8 +224,8 @@ def plot(rows, summary, args):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     style = {("levelset", "exact_sdf"): ("tab:blue", "level set (exact SDF)"),
-             ("mlsls", "seeded"): ("tab:red", "MLS (seeded, product)"),
-             ("mlsls", "exact"): ("tab:orange", "MLS (particles on circle)"),
+             ("mlsls", "seeded"): ("tab:red", "MLS (seeded onto the circle, t = 0)"),
+             ("mlsls", "grid"): ("tab:orange", "MLS (seeded on the grid, as reseeding)"),
              ("mlsls", "cycled"): ("tab:purple", "MLS (after one P2G/G2P)")}
     three = any(s["dimension"] == 3 for s in summary)
     fig, axes = plt.subplots(1, 3 if three else 2, figsize=(19 if three else 13, 5))
@@ -276,7 +287,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     runs = [(2, v, args.ratios, args.offsets) for v in VARIANTS]
     if args.ratios_3d:
-        runs += [(3, v, args.ratios_3d, args.offsets_3d) for v in ("seeded", "exact")]
+        runs += [(3, v, args.ratios_3d, args.offsets_3d) for v in ("seeded", "grid")]
     with tempfile.TemporaryDirectory() as tmp:
         faces_dir = args.faces or tmp
         os.makedirs(faces_dir, exist_ok=True)

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "core/regions/initial_interfaces.h"
 #include "core/sim/stage_plan.h"
 #include "cpu/flow/advection.h"
 #include "cpu/flow/poisson_mgpcg.h"
@@ -34,7 +35,10 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
       sim.addStage(std::make_unique<cpu::PrescribedVelocity<D>>(
           *scene.velocity.prescribed, scene.time.cfl, 1.0 / scene.time.fps));
     } else if (name == "advect_interfaces" && mlsls) {
-      sim.addStage(std::make_unique<cpu::ParticleAdvection<D>>(mls));
+      sim.addStage(
+          std::make_unique<cpu::ParticleAdvection<D>>(mls, [scene](int region, const Vec<D>& x) {
+            return initialSignedDistance<D>(scene, region, x);
+          }));
     } else if (name == "advect_interfaces") {
       sim.addStage(std::make_unique<cpu::LevelSetAdvection<D>>(scheme));
     } else if (name == "particle_to_grid") {

@@ -1,6 +1,8 @@
 #include "core/regions/initial_interfaces.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/regions/shape_sdf.h"
@@ -45,6 +47,15 @@ Grid<D> sceneGrid(const Scene& scene) {
     resolution[a] = scene.domain.resolution[a];
   }
   return Grid<D>(origin, scene.domain.dx, resolution);
+}
+
+template <int D>
+double initialSignedDistance(const Scene& scene, int id, const Vec<D>& x) {
+  if (id > 0) return signedDistance<D>(scene.region(id).shape, x);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int other = 1; other < scene.regionCount(); ++other)
+    nearest = std::min(nearest, signedDistance<D>(scene.region(other).shape, x));
+  return -nearest;
 }
 
 template <int D>
@@ -110,6 +121,8 @@ template void regionCellBox<3>(const Grid<3>&, const Shape&, double, Index<3>&, 
 template Grid<2> sceneGrid<2>(const Scene&);
 template Grid<3> sceneGrid<3>(const Scene&);
 template InterfaceState<2> buildInitialInterfaces<2>(const Scene&, const Grid<2>&);
+template double initialSignedDistance<2>(const Scene&, int, const Vec<2>&);
+template double initialSignedDistance<3>(const Scene&, int, const Vec<3>&);
 template InterfaceState<3> buildInitialInterfaces<3>(const Scene&, const Grid<3>&);
 
 }  // namespace bubblesim

@@ -20,4 +20,10 @@ void regionCellBox(const Grid<D>& grid, const Shape& shape, double band, Index<D
 template <int D>
 InterfaceState<D> buildInitialInterfaces(const Scene& scene, const Grid<D>& grid);
 
+// The exact initial signed distance of region `id` (as in the RegionTable; 0 is the ambient,
+// minus the distance to the nearest other region) at any point x: what buildInitialInterfaces
+// samples at the cell centres (without the ±band clamp).
+template <int D>
+double initialSignedDistance(const Scene& scene, int id, const Vec<D>& x);
+
 }  // namespace bubblesim

@@ -8,6 +8,8 @@
 // projection's curvature comes from the MLS fits of the two regions at x_θ (METHOD.md §5).
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -43,14 +45,25 @@ class MlslsStage : public Stage<D> {
 };
 
 // Stage "advect_interfaces": x ← x + Δt u_G(x) by SSP-RK3, n ← n − Δt (∇u)ᵀn, renormalised.
-// Seeds E_i on the initial interfaces when the stage is added.
+// Seeds E_i on the initial interfaces when the stage is added: on the grid's φ_i, then, given
+// the scene's exact distance of each non-ambient region (id ≥ 1), moved onto it
+// (snapToExactSurface); the ambient's particles onto the nearest of the regions that χ_G holds
+// around them (so the cost does not grow with the number of regions).
+template <int D>
+using ExactDistance = std::function<double(int region, const Vec<D>& x)>;
+
 template <int D>
 class ParticleAdvection : public MlslsStage<D> {
  public:
-  using MlslsStage<D>::MlslsStage;
+  explicit ParticleAdvection(MlslsSettings settings, ExactDistance<D> exact = {})
+      : MlslsStage<D>(settings), exact_(std::move(exact)) {}
   std::string name() const override { return "advect_interfaces"; }
   void initialize(SimState<D>& state) override;
   void run(SimState<D>& state, double dt) override;
+
+ private:
+  void snapOntoExactShapes(SimState<D>& state, int id) const;
+  ExactDistance<D> exact_;
 };
 
 // Stage "particle_to_grid": appendix B for every region, then the overlap/vacuum fix, χ_G, φ_G.
@@ -93,6 +106,17 @@ template <int D>
 void appendSeeds(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const MlslsSettings& settings,
                  int region, std::uint64_t draw, const std::vector<Index<D>>& cells,
                  ParticleSet<D>& out);
+
+// Moves each particle onto the zero of `distance` (its exact signed distance: Newton steps with
+// a central-difference gradient) and takes its normal from that gradient. Seeds projected onto
+// the Catmull-Rom interpolant of the sampled φ lie off the exact surface by ~Δx⁴/R³, the error
+// that dominates the MLS curvature at large R/Δx (docs/validation.md, curvature of a circle).
+// A particle stays where it is when Newton does not converge, moves more than Δx/4 or turns
+// its normal by more than 60° (creases of unions and differences). Returns the particles moved.
+template <int D>
+std::size_t snapToExactSurface(
+    const std::function<double(std::size_t particle, const Vec<D>& x)>& distance, double dx,
+    ParticleSet<D>& particles);
 
 // Moves x onto the zero level of φ (Catmull-Rom interpolation, Newton steps); false when it
 // does not get there (no interface within the band).

@@ -2,7 +2,10 @@
 // the MAC-interpolated u_G, normals by the predicted Dn/Dt = −(∇u)ᵀn with ∇u from central
 // differences of the interpolated velocity, renormalised. The scene's CFL ≤ 2 keeps the motion
 // per substep below r_N/2.
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "core/flow/mac_interpolation.h"
 #include "core/flow/views_of.h"
@@ -35,11 +38,53 @@ MlslsSettings MlslsSettings::fromScene(const Scene& scene) {
 }
 
 template <int D>
+void ParticleAdvection<D>::snapOntoExactShapes(SimState<D>& state, int id) const {
+  ParticleSet<D>& set = state.particles[static_cast<std::size_t>(id)];
+  const double dx = state.grid.dx();
+  if (id > 0) {
+    snapToExactSurface<D>([&](std::size_t, const Vec<D>& x) { return exact_(id, x); }, dx, set);
+    return;
+  }
+  // The ambient's surface near a particle: the nearest of the regions in the 3^D cells around it.
+  const Field<std::int32_t, D>& chi = state.interfaces.chi;
+  const Index<D> top = state.grid.resolution() - Index<D>::Ones();
+  std::vector<std::vector<int>> nearby(set.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(set.size()); ++p) {
+    const Index<D> c = state.grid.cellContaining(set.position[static_cast<std::size_t>(p)]);
+    const Index<D> lo = (c - Index<D>::Ones()).cwiseMax(Index<D>::Zero());
+    const Index<D> hi = (c + Index<D>::Ones()).cwiseMin(top);
+    std::vector<int>& regions = nearby[static_cast<std::size_t>(p)];
+    Index<D> k = lo;
+    while (true) {
+      const int r = chi(k);
+      if (r != 0 && std::find(regions.begin(), regions.end(), r) == regions.end())
+        regions.push_back(r);
+      int a = 0;
+      for (; a < D; ++a) {
+        if (++k[a] <= hi[a]) break;
+        k[a] = lo[a];
+      }
+      if (a == D) break;
+    }
+  }
+  snapToExactSurface<D>(
+      [&](std::size_t p, const Vec<D>& x) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int r : nearby[p]) nearest = std::min(nearest, exact_(r, x));
+        return -nearest;  // no region around: +inf, and Newton leaves the particle alone
+      },
+      dx, set);
+}
+
+template <int D>
 void ParticleAdvection<D>::initialize(SimState<D>& state) {
   state.particles.resize(state.interfaces.phi.size());
-  for (std::size_t id = 0; id < state.interfaces.phi.size(); ++id)
+  for (std::size_t id = 0; id < state.interfaces.phi.size(); ++id) {
     state.particles[id] = seedParticles(state.interfaces.phi[id], state.grid, this->settings_,
                                         static_cast<int>(id), 0);
+    if (exact_) snapOntoExactShapes(state, static_cast<int>(id));
+  }
 }
 
 template <int D>

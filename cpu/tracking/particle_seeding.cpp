@@ -4,6 +4,7 @@
 // count and after a restart.
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "cpu/tracking/level_set_sampling.h"
@@ -48,6 +49,44 @@ bool projectOntoLevelSet(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Ve
 }
 
 template <int D>
+std::size_t snapToExactSurface(
+    const std::function<double(std::size_t particle, const Vec<D>& x)>& distance, double dx,
+    ParticleSet<D>& particles) {
+  const double h = 1e-3 * dx;  // central differences: exact for a linear distance
+  std::size_t moved = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
+  for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(particles.size()); ++p) {
+    const std::size_t q = static_cast<std::size_t>(p);
+    auto gradientAt = [&](const Vec<D>& x) {
+      Vec<D> g;
+      for (int a = 0; a < D; ++a) {
+        Vec<D> e = Vec<D>::Zero();
+        e[a] = h;
+        g[a] = (distance(q, x + e) - distance(q, x - e)) / (2 * h);
+      }
+      return g;
+    };
+    Vec<D> x = particles.position[q];
+    bool converged = false;
+    for (int iteration = 0; iteration < 8 && !converged; ++iteration) {
+      const Vec<D> g = gradientAt(x);
+      const double g2 = g.squaredNorm();
+      if (!(g2 > 0.25)) break;  // a crease or a degenerate point: |∇d| = 1 elsewhere
+      const double d = distance(q, x);
+      x -= d * g / g2;
+      converged = std::abs(d) < 1e-12 * dx;
+    }
+    if (!converged || (x - particles.position[q]).norm() > 0.25 * dx) continue;
+    const Vec<D> normal = gradientAt(x).normalized();
+    if (!(normal.dot(particles.normal[q].normalized()) > 0.5)) continue;
+    particles.position[q] = x;
+    particles.normal[q] = normal;
+    ++moved;
+  }
+  return moved;
+}
+
+template <int D>
 void appendSeeds(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const MlslsSettings& settings,
                  int region, std::uint64_t draw, const std::vector<Index<D>>& cells,
                  ParticleSet<D>& out) {
@@ -89,6 +128,10 @@ ParticleSet<D> seedParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid
 
 template bool projectOntoLevelSet<2>(const RegionalLevelSet<2>&, const Grid<2>&, Vec<2>&, Vec<2>&);
 template bool projectOntoLevelSet<3>(const RegionalLevelSet<3>&, const Grid<3>&, Vec<3>&, Vec<3>&);
+template std::size_t snapToExactSurface<2>(const std::function<double(std::size_t, const Vec<2>&)>&,
+                                           double, ParticleSet<2>&);
+template std::size_t snapToExactSurface<3>(const std::function<double(std::size_t, const Vec<3>&)>&,
+                                           double, ParticleSet<3>&);
 template void appendSeeds<2>(const RegionalLevelSet<2>&, const Grid<2>&, const MlslsSettings&, int,
                              std::uint64_t, const std::vector<Index<2>>&, ParticleSet<2>&);
 template void appendSeeds<3>(const RegionalLevelSet<3>&, const Grid<3>&, const MlslsSettings&, int,

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <type_traits>
@@ -73,6 +74,33 @@ TEST(TestMlsSurface, CircleConsistentFitReproducesCirclesAndSpheres) {
   };
   check(std::integral_constant<int, 2>());
   check(std::integral_constant<int, 3>());
+}
+
+// Seeds on the grid's φ lie off the circle by the interpolation error; snapping onto the exact
+// distance puts them on it with exact normals, and leaves alone a particle whose Newton would
+// carry it away (here: a distance whose zero is a cell away).
+TEST(TestMlsSurface, SnapToExactSurfaceMovesSeedsOntoTheCircle) {
+  const Grid<2> grid = unitGrid<2>(32);
+  const double dx = grid.dx(), radius = 5.3 * dx;
+  const Vec<2> centre(0.51, 0.48);
+  ParticleSet<2> set =
+      seedParticles(sphereLevelSet(grid, centre, radius, 4.5 * dx), grid, MlslsSettings(), 1, 0);
+  ASSERT_GT(set.size(), 100u);
+  double before = 0;
+  for (const Vec<2>& x : set.position)
+    before = std::max(before, std::abs((x - centre).norm() - radius));
+  EXPECT_GT(before, 1e-6 * dx);  // the grid seeding's error: the test can tell
+  const auto circle = [&](std::size_t, const Vec<2>& x) { return (x - centre).norm() - radius; };
+  EXPECT_EQ(snapToExactSurface<2>(circle, dx, set), set.size());
+  for (std::size_t p = 0; p < set.size(); ++p) {
+    const Vec<2> d = set.position[p] - centre;
+    EXPECT_LT(std::abs(d.norm() - radius), 1e-10 * dx);
+    EXPECT_GT(set.normal[p].dot(d.normalized()), 1 - 1e-9);
+  }
+  const std::vector<Vec<2>> kept = set.position;
+  const auto far = [&](std::size_t, const Vec<2>& x) { return (x - centre).norm() - radius - dx; };
+  EXPECT_EQ(snapToExactSurface<2>(far, dx, set), 0u);
+  EXPECT_EQ(set.position, kept);
 }
 
 TEST(TestMlsSurface, FitReproducesAnExactQuadratic2D) {

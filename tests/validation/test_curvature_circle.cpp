@@ -1,8 +1,9 @@
 // Curvature of a circle (REFERENCES.md §3, the seed's appendix E, issue #4): the CI variant of
 // tools/study_curvature.py at R/Δx = 8, the first cases of the study's sweep, against the issue's
-// targets at R/Δx = 8: MLS below the level set, max relative error ≤ 1e-2. The product's MLS
-// curvature uses the circle-consistent fit (cpu/tracking/mls_surface.h), exact on particles on
-// the circle; the remaining error is the particles' (seeded from the grid's φ).
+// targets at R/Δx = 8: MLS below the level set, max relative error ≤ 1e-2, on particles seeded
+// on the grid's φ (as reseeding places them mid-run). The product's MLS curvature uses the
+// circle-consistent fit (cpu/tracking/mls_surface.h), exact on particles on the circle — where
+// a run seeds them at t = 0 (snapToExactSurface).
 // A broken fit (linear fallback: κ = 0; wrong weights or frame) fails by an order of magnitude.
 #include <gtest/gtest.h>
 
@@ -32,7 +33,7 @@ Errors errors(const std::vector<study::FaceCurvature>& faces) {
 }
 
 struct Measured {
-  std::vector<study::FaceCurvature> levelset, seeded, exact;
+  std::vector<study::FaceCurvature> levelset, seeded, grid;
 };
 
 Measured measureAtEight(int cases) {
@@ -42,30 +43,30 @@ Measured measureAtEight(int cases) {
   for (int k = 0; k < cases; ++k) {
     study::CircleCase c = study::randomCircleCase(base.value("seed", 1u), 8.0, k, 2);
     const study::CircleCurvatures seeded = study::measureCircle<2>(study::circleScene(base, c), c);
-    c.exact_particles = true;
-    const study::CircleCurvatures exact = study::measureCircle<2>(study::circleScene(base, c), c);
+    c.grid_seeded = true;
+    const study::CircleCurvatures grid = study::measureCircle<2>(study::circleScene(base, c), c);
     m.levelset.insert(m.levelset.end(), seeded.levelset.begin(), seeded.levelset.end());
     m.seeded.insert(m.seeded.end(), seeded.mlsls.begin(), seeded.mlsls.end());
-    m.exact.insert(m.exact.end(), exact.mlsls.begin(), exact.mlsls.end());
+    m.grid.insert(m.grid.end(), grid.mlsls.begin(), grid.mlsls.end());
   }
   return m;
 }
 
 TEST(TestCurvatureCircle, MlsCurvatureAtEightCellsPerRadius) {
   const Measured m = measureAtEight(5);
-  const Errors ls = errors(m.levelset), seeded = errors(m.seeded), exact = errors(m.exact);
+  const Errors ls = errors(m.levelset), seeded = errors(m.seeded), grid = errors(m.grid);
   std::printf(
-      "R/dx = 8, %zu faces: levelset mean %.3e max %.3e; mlsls seeded mean %.3e max %.3e; "
-      "mlsls exact particles mean %.3e max %.3e std %.3e\n",
-      m.levelset.size(), ls.mean, ls.max, seeded.mean, seeded.max, exact.mean, exact.max,
-      exact.std);
-  ASSERT_GT(m.seeded.size(), 250u);  // ≈ 8 R/Δx interface faces per case
-  // The fit's own error (particles on the circle): none but rounding (study: 0 in float).
-  EXPECT_LE(exact.max, 1e-4);
-  // The product's MLS curvature: the issue's targets (study, 20 cases: mean 7.5e-4, max 3.6e-3;
-  // the level set's mean 2.2e-3).
-  EXPECT_LE(seeded.max, 1e-2);
-  EXPECT_LT(seeded.mean, ls.mean);
+      "R/dx = 8, %zu faces: levelset mean %.3e max %.3e; mlsls grid-seeded mean %.3e max %.3e; "
+      "mlsls seeded (on the circle) mean %.3e max %.3e\n",
+      m.levelset.size(), ls.mean, ls.max, grid.mean, grid.max, seeded.mean, seeded.max);
+  ASSERT_GT(m.grid.size(), 250u);  // ≈ 8 R/Δx interface faces per case
+  ASSERT_GT(m.seeded.size(), 250u);
+  // On the circle the fit is exact: rounding only (study: 0 in float).
+  EXPECT_LE(seeded.max, 1e-4);
+  // The issue's targets on grid-seeded particles (study, 20 cases: mean 7.5e-4, max 3.6e-3; the
+  // level set's mean 2.2e-3).
+  EXPECT_LE(grid.max, 1e-2);
+  EXPECT_LT(grid.mean, ls.mean);
   // The level-set baseline on the exact signed distance (study: mean 2.2e-3, max 5.1e-3).
   EXPECT_LT(ls.max, 6e-3);
 }
