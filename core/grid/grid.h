@@ -97,4 +97,19 @@ Index<D> Grid<D>::cellContaining(const Vec<D>& x) const {
   return c;
 }
 
+// Calls f(index) for every index of the box [lo, hi] (inclusive), x fastest.
+template <int D, typename F>
+void forEachIndexInBox(const Index<D>& lo, const Index<D>& hi, F&& f) {
+  Index<D> k = lo;
+  while (true) {
+    f(static_cast<const Index<D>&>(k));
+    int a = 0;
+    for (; a < D; ++a) {
+      if (++k[a] <= hi[a]) break;
+      k[a] = lo[a];
+    }
+    if (a == D) return;
+  }
+}
+
 }  // namespace bubblesim

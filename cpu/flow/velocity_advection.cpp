@@ -20,19 +20,10 @@ std::vector<unsigned char> densityJumpCells(const InterfaceState<D>& interfaces)
     const double own = interfaces.table[chi[static_cast<std::size_t>(n)]].density;
     const Index<D> lo = (c - Index<D>::Ones()).cwiseMax(Index<D>::Zero());
     const Index<D> hi = (c + Index<D>::Ones()).cwiseMin(top);
-    Index<D> k = lo;
-    while (true) {
-      if (interfaces.table[chi(k)].density != own) {
-        flags[static_cast<std::size_t>(n)] = 1;
-        break;
-      }
-      int a = 0;
-      for (; a < D; ++a) {
-        if (++k[a] <= hi[a]) break;
-        k[a] = lo[a];
-      }
-      if (a == D) break;
-    }
+    bool jump = false;
+    forEachIndexInBox<D>(
+        lo, hi, [&](const Index<D>& k) { jump = jump || interfaces.table[chi(k)].density != own; });
+    flags[static_cast<std::size_t>(n)] = jump ? 1 : 0;
   }
   return flags;
 }

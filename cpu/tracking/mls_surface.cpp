@@ -166,13 +166,17 @@ MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, 
     fit.beta.head(columns) = qr.solve(rhs);
     fit.degree = columns == kBasis ? 2 : 1;
     if (model == MlsModel::kCircleConsistent && fit.degree == 2) {
-      // Fixed point on P = h − e·h², e from the previous P: the correction is O((r/R)²), so
-      // each pass gains that factor; three reach double precision for r_MLS/R ≤ 1/2.
-      for (int pass = 0; pass < 3; ++pass) {
-        fit.circle = meanQuadraticCoefficient<D>(fit.beta);
+      // Fixed point on P = h − e·h², e from the previous P: each pass shrinks e's error by
+      // about 0.11·(r_MLS/R)² (0.03 at r_MLS/R = 1/2), so it runs until e settles; β is the
+      // solve with the stored e.
+      for (int pass = 0; pass < 12; ++pass) {
+        const double e = meanQuadraticCoefficient<D>(fit.beta);
+        const bool settled = pass > 0 && std::abs(e - fit.circle) <= 1e-14 * std::abs(e);
+        if (settled) break;
+        fit.circle = e;
         for (int i = 0; i < count; ++i) {
           const double h = height[static_cast<std::size_t>(i)];
-          rhs[i] = std::sqrt(weight[static_cast<std::size_t>(i)]) * (h - fit.circle * h * h);
+          rhs[i] = std::sqrt(weight[static_cast<std::size_t>(i)]) * (h - e * h * h);
         }
         fit.beta = qr.solve(rhs);
       }

@@ -25,7 +25,7 @@ struct MlsFit {
   Eigen::Matrix<double, D, D> frame;      // columns: tangents, then n_p
   Eigen::Matrix<double, kBasis, 1> beta;  // h in units of scale (ξ/scale)
   double scale = 1.0;                     // Δx: coordinates are ξ / scale
-  double circle = 0.0;  // e of the circle-consistent model h = P + e·P² (scaled), 0: plain P
+  double circle = 0.0;  // e of the circle-consistent model h = P + e·h² (scaled), 0: plain P
   int degree = -1;      // 2 quadratic, 1 linear, 0 plane; -1 none
   int neighbours = 0;   // particles the fit used
   std::vector<Tangent> hull;  // convex hull of the neighbours' ξ⊤/scale
@@ -49,7 +49,10 @@ enum class MlsModel {
   // h = P + e·h² with e = half the mean of P's second derivatives, fitted by a fixed point on
   // P = h − e·h²: reproduces a circle or sphere exactly (z = c(|ξ⊤|² + z²)), where the
   // quadratic's curvature is biased by +0.11·(r_MLS/R)² (its fit of the circle's t⁴ term;
-  // docs/validation/curvature_circle.md). Evaluated as h ≈ P + e·P².
+  // docs/validation/curvature_circle.md). Evaluated as h ≈ P + e·P² (exact at s = 0, off by
+  // ~2e²P³ away from it: the curvature stage evaluates each fit at its own particle). Exact for
+  // spheres, not for other surfaces in 3D: e is the mean of the two principal coefficients, so a
+  // cylinder keeps half of the quadratic's bias.
   kCircleConsistent,
 };
 

@@ -5,7 +5,8 @@
 // point adjustment), the Losasso overlap/vacuum fix gives χ_G and φ_G, and the particles are
 // corrected where needed (normals from their MLS fits, reseed sparse interface cells, remove
 // crowded particles; they are not projected onto the grid's φ_i = 0, see grid_to_particle.cpp). The
-// projection's curvature comes from the MLS fits of the two regions at x_θ (METHOD.md §5).
+// projection's curvature at x_θ is, per region, the mean of the circle-consistent MLS curvatures
+// of its particles within Δx (mls_curvature.cpp; METHOD.md §5).
 #pragma once
 
 #include <functional>
@@ -84,7 +85,8 @@ class GridToParticle : public MlslsStage<D> {
   void run(SimState<D>& state, double dt) override;
 };
 
-// Stage "interface_curvature": κ at each interface face from the MLS fits of both regions.
+// Stage "interface_curvature": κ at each interface face from both regions' particles: the mean
+// of their circle-consistent MLS curvatures within Δx of x_θ (mls_curvature.cpp).
 template <int D>
 class MlsCurvature : public MlslsStage<D> {
  public:

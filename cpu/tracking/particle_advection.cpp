@@ -55,24 +55,18 @@ void ParticleAdvection<D>::snapOntoExactShapes(SimState<D>& state, int id) const
     const Index<D> lo = (c - Index<D>::Ones()).cwiseMax(Index<D>::Zero());
     const Index<D> hi = (c + Index<D>::Ones()).cwiseMin(top);
     std::vector<int>& regions = nearby[static_cast<std::size_t>(p)];
-    Index<D> k = lo;
-    while (true) {
+    forEachIndexInBox<D>(lo, hi, [&](const Index<D>& k) {
       const int r = chi(k);
       if (r != 0 && std::find(regions.begin(), regions.end(), r) == regions.end())
         regions.push_back(r);
-      int a = 0;
-      for (; a < D; ++a) {
-        if (++k[a] <= hi[a]) break;
-        k[a] = lo[a];
-      }
-      if (a == D) break;
-    }
+    });
   }
   snapToExactSurface<D>(
       [&](std::size_t p, const Vec<D>& x) {
         double nearest = std::numeric_limits<double>::infinity();
         for (int r : nearby[p]) nearest = std::min(nearest, exact_(r, x));
-        return -nearest;  // no region around: +inf, and Newton leaves the particle alone
+        // No region around: −inf, a NaN gradient, and Newton leaves the particle alone.
+        return -nearest;
       },
       dx, set);
 }

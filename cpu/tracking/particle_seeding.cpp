@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "cpu/tracking/level_set_sampling.h"
@@ -74,7 +75,9 @@ std::size_t snapToExactSurface(
       if (!(g2 > 0.25)) break;  // a crease or a degenerate point: |∇d| = 1 elsewhere
       const double d = distance(q, x);
       x -= d * g / g2;
-      converged = std::abs(d) < 1e-12 * dx;
+      // Relative to the coordinates too: far from the origin 1e-12·Δx is below their rounding.
+      converged = std::abs(d) <
+                  1e-12 * dx + 8 * std::numeric_limits<double>::epsilon() * x.cwiseAbs().maxCoeff();
     }
     if (!converged || (x - particles.position[q]).norm() > 0.25 * dx) continue;
     const Vec<D> normal = gradientAt(x).normalized();

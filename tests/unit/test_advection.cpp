@@ -409,7 +409,9 @@ TEST(AdvectionMacCormack, ComposesForwardAndBackwardSemiLagrangianSteps) {
 TEST(AdvectionMacCormack, FlaggedCellsMakeTheirFacesFirstOrder) {
   for (int dim : {2, 3}) {
     const int n = dim == 3 ? 12 : 24;
-    const GridShape shape = makeShape(dim, n, 1.0 / n);
+    GridShape shape = makeShape(dim, n, 1.0 / n);
+    shape.n[1] = n - 5;  // not cubic: the cell index of a face must use each axis' own count
+    if (dim == 3) shape.n[2] = n - 3;
     const MacArrays in(shape, {[](const Point& x) { return std::sin(9 * x[1]) + 0.5; },
                                [](const Point& x) { return std::cos(11 * x[0]) - 0.2; },
                                [](const Point& x) { return std::sin(7 * x[0] + 5 * x[1]); }});

@@ -27,7 +27,8 @@ TEST(VelocityAdvection, FlagsTheCellsWithinOneCellOfADensityJump) {
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         const Index<2> k(c[0] + di, c[1] + dj);
-        if (k[0] < 0 || k[1] < 0 || k[0] >= 32 || k[1] >= 32) continue;
+        const Index<2> size = state.grid.resolution();
+        if (k[0] < 0 || k[1] < 0 || k[0] >= size[0] || k[1] >= size[1]) continue;
         near_jump = near_jump || chi(k) != chi(c);
       }
     EXPECT_EQ(flags[n] != 0, near_jump) << "cell " << c.transpose();
