@@ -6,6 +6,7 @@ add_library(bubblesim_cpu STATIC
   flow/prescribed_velocity.cpp
   flow/velocity_advection.cpp
   flow/viscosity.cpp
+  flow/viscosity_cg.cpp
   tracking/levelset_advection.cpp
   tracking/redistance.cpp
   tracking/overlap_projection.cpp

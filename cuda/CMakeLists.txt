@@ -2,10 +2,14 @@
 add_library(bubblesim_cuda STATIC
   device_query.cu
   poisson_mgpcg.cu
-  advection.cu)
+  advection.cu
+  viscosity_cg.cu)
 target_include_directories(bubblesim_cuda PUBLIC ${PROJECT_SOURCE_DIR})
 set_target_properties(bubblesim_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF
                                                 POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(bubblesim_cuda PUBLIC CUDA::cudart_static)
 # core/flow headers are plain data; core itself is not linked into device code.
 target_compile_options(bubblesim_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall,-Wextra>)
+# The viscous step shares its per-face arithmetic with the CPU (core/flow/viscosity_kernels.h):
+# no fused multiply-adds, so that assembly and operator round as the CPU's do.
+set_source_files_properties(viscosity_cg.cu PROPERTIES COMPILE_OPTIONS "-fmad=false")

@@ -11,14 +11,15 @@
 
 #include "core/flow/advection_kernels.h"
 #include "core/flow/mac_interpolation.h"
+#include "cuda/device_buffer.cuh"
 
 namespace bubblesim::cuda {
 namespace {
 
+constexpr const char* kOwner = "cuda advection";
+
 void check(cudaError_t status, const char* what) {
-  if (status != cudaSuccess)
-    throw std::runtime_error(std::string("cuda advection: ") + what +
-                             " failed: " + cudaGetErrorString(status));
+  checkCuda(status, kOwner, what);
 }
 
 void checkArguments(const char* reason, const char* function) {
@@ -87,74 +88,6 @@ void launchMacCormack(const ConstMacView& velocity, const Lattice& phi, const La
                   blocksFor(phi.size[2], block.z));
   macCormackKernel<<<grid, block>>>(velocity, phi, forward, out, cfl, first_order_cells, axis);
   check(cudaGetLastError(), "macCormackKernel launch");
-}
-
-// ---- device memory --------------------------------------------------------------------------
-
-class DeviceBuffer {
- public:
-  DeviceBuffer() = default;
-  ~DeviceBuffer() {
-    if (data_) cudaFree(data_);  // may run at process teardown: errors ignored
-  }
-  DeviceBuffer(const DeviceBuffer&) = delete;
-  DeviceBuffer& operator=(const DeviceBuffer&) = delete;
-
-  std::size_t bytes() const { return bytes_; }
-  template <class T>
-  T* as() const {
-    return static_cast<T*>(data_);
-  }
-  void release() {
-    if (data_) check(cudaFree(data_), "cudaFree");
-    data_ = nullptr;
-    bytes_ = 0;
-  }
-  void allocate(std::size_t bytes) {
-    release();
-    if (bytes == 0) return;
-    check(cudaMalloc(&data_, bytes), "cudaMalloc");
-    bytes_ = bytes;
-  }
-
- private:
-  void* data_ = nullptr;
-  std::size_t bytes_ = 0;
-};
-
-struct SizeRequest {
-  DeviceBuffer* buffer;
-  std::size_t bytes;
-};
-
-// Gives every buffer exactly the requested size, keeping those that already have it; checks
-// free device memory before allocating anything.
-void reserve(std::initializer_list<SizeRequest> requests) {
-  std::size_t needed = 0;
-  for (const SizeRequest& r : requests)
-    if (r.buffer->bytes() != r.bytes) {
-      r.buffer->release();
-      needed += r.bytes;
-    }
-  if (needed == 0) return;
-  std::size_t free_bytes = 0, total_bytes = 0;
-  check(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
-  if (needed > free_bytes)
-    throw std::runtime_error("cuda advection needs " + std::to_string(needed) +
-                             " bytes of device memory, " + std::to_string(free_bytes) +
-                             " available");
-  for (const SizeRequest& r : requests)
-    if (r.buffer->bytes() != r.bytes) r.buffer->allocate(r.bytes);
-}
-
-void upload(const DeviceBuffer& to, const void* from, std::size_t bytes) {
-  check(cudaMemcpy(to.as<void>(), from, bytes, cudaMemcpyHostToDevice),
-        "cudaMemcpy (host to device)");
-}
-
-void download(void* to, const DeviceBuffer& from, std::size_t bytes) {
-  check(cudaMemcpy(to, from.as<void>(), bytes, cudaMemcpyDeviceToHost),
-        "cudaMemcpy (device to host)");
 }
 
 std::size_t faceBytes(const GridShape& shape, int axis) {
@@ -230,16 +163,16 @@ void AdvectionWorkspace::advectVelocity(const ConstMacView& in, const MacView& o
   const std::size_t forward_bytes[3] = {mac_cormack ? bytes[0] : b.forward[0].bytes(),
                                         mac_cormack ? bytes[1] : b.forward[1].bytes(),
                                         mac_cormack ? bytes[2] : b.forward[2].bytes()};
-  reserve({{&b.velocity[0], bytes[0]},
-           {&b.velocity[1], bytes[1]},
-           {&b.velocity[2], bytes[2]},
-           {&b.result[0], bytes[0]},
-           {&b.result[1], bytes[1]},
-           {&b.result[2], bytes[2]},
-           {&b.forward[0], forward_bytes[0]},
-           {&b.forward[1], forward_bytes[1]},
-           {&b.forward[2], forward_bytes[2]},
-           {&b.first_order, flagged ? shape.cellCount() : b.first_order.bytes()}});
+  reserve(kOwner, {{&b.velocity[0], bytes[0]},
+                   {&b.velocity[1], bytes[1]},
+                   {&b.velocity[2], bytes[2]},
+                   {&b.result[0], bytes[0]},
+                   {&b.result[1], bytes[1]},
+                   {&b.result[2], bytes[2]},
+                   {&b.forward[0], forward_bytes[0]},
+                   {&b.forward[1], forward_bytes[1]},
+                   {&b.forward[2], forward_bytes[2]},
+                   {&b.first_order, flagged ? shape.cellCount() : b.first_order.bytes()}});
 
   const ConstMacView velocity = b.uploadVelocity(in);
   if (flagged) upload(b.first_order, first_order_cells, shape.cellCount());
@@ -273,12 +206,12 @@ void AdvectionWorkspace::advectCellScalar(const ConstMacView& vel, const GridSha
   std::size_t bytes[3] = {0, 0, 0};
   for (int a = 0; a < shape.dim; ++a) bytes[a] = faceBytes(shape, a);
   const std::size_t cell_bytes = shape.cellCount() * sizeof(float);
-  reserve({{&b.velocity[0], bytes[0]},
-           {&b.velocity[1], bytes[1]},
-           {&b.velocity[2], bytes[2]},
-           {&b.scalar_in, cell_bytes},
-           {&b.scalar_out, cell_bytes},
-           {&b.scalar_forward, mac_cormack ? cell_bytes : b.scalar_forward.bytes()}});
+  reserve(kOwner, {{&b.velocity[0], bytes[0]},
+                   {&b.velocity[1], bytes[1]},
+                   {&b.velocity[2], bytes[2]},
+                   {&b.scalar_in, cell_bytes},
+                   {&b.scalar_out, cell_bytes},
+                   {&b.scalar_forward, mac_cormack ? cell_bytes : b.scalar_forward.bytes()}});
 
   const ConstMacView velocity = b.uploadVelocity(vel);
   upload(b.scalar_in, phi_in, cell_bytes);
@@ -306,11 +239,11 @@ void AdvectionWorkspace::sampleVelocity(const ConstMacView& in, const double* po
   std::size_t bytes[3] = {0, 0, 0};
   for (int a = 0; a < in.shape.dim; ++a) bytes[a] = faceBytes(in.shape, a);
   const std::size_t point_bytes = 3 * count * sizeof(double);
-  reserve({{&b.velocity[0], bytes[0]},
-           {&b.velocity[1], bytes[1]},
-           {&b.velocity[2], bytes[2]},
-           {&b.points, point_bytes},
-           {&b.samples, point_bytes}});
+  reserve(kOwner, {{&b.velocity[0], bytes[0]},
+                   {&b.velocity[1], bytes[1]},
+                   {&b.velocity[2], bytes[2]},
+                   {&b.points, point_bytes},
+                   {&b.samples, point_bytes}});
   const ConstMacView velocity = b.uploadVelocity(in);
   upload(b.points, points, point_bytes);
   const unsigned block = 256;

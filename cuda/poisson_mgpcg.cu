@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "cuda/device_sum.cuh"
+
 namespace bubblesim::cuda {
 namespace {
 
@@ -26,10 +28,8 @@ namespace {
 constexpr double kRestartProgress = 0.5;
 constexpr double kRecheckFraction = 0.1;
 
-constexpr int kBlock = 256;                     // threads per block of the cell and face kernels
-constexpr unsigned kMaxReductionBlocks = 1024;  // partial sums per reduction (grid-stride)
-constexpr int kFinishBlock = 1024;              // the one block that adds the partial sums
-constexpr int kCoarsestBlock = 256;             // the one block that solves the coarsest level
+constexpr int kBlock = kSumBlock;    // threads per block of the cell and face kernels
+constexpr int kCoarsestBlock = 256;  // the one block that solves the coarsest level
 
 // Device scalars of the CG recurrences, read back together once per iteration.
 enum Slot { kActiveCells, kOpenFaces, kSum, kBB, kRR, kDQ, kRZ0, kRZ1, kSlotCount };
@@ -47,10 +47,6 @@ void checkLaunch(const char* kernel) {
 
 unsigned blocksFor(std::size_t count) {
   return static_cast<unsigned>((count + kBlock - 1) / kBlock);
-}
-
-unsigned reductionBlocks(std::size_t count) {
-  return std::max(1u, std::min(kMaxReductionBlocks, blocksFor(count)));
 }
 
 void checkProblem(const PoissonProblem& problem) {
@@ -247,51 +243,6 @@ __device__ __forceinline__ float cellWeightSum(const LevelArgs& L, unsigned i, u
 #pragma unroll
   for (int f = 0; f < 2 * D; ++f) sum = sum + w[f];
   return sum;
-}
-
-// ---- reductions: fixed grid, fixed trees, double ----
-
-__device__ void blockSumToPartial(double value, double* partials) {
-  __shared__ double shared[kBlock];
-  shared[threadIdx.x] = value;
-  __syncthreads();
-  for (int s = kBlock / 2; s > 0; s >>= 1) {
-    if (static_cast<int>(threadIdx.x) < s) shared[threadIdx.x] += shared[threadIdx.x + s];
-    __syncthreads();
-  }
-  if (threadIdx.x == 0) partials[blockIdx.x] = shared[0];
-}
-
-// partials[block] = sum of term(e) over the elements e of that block's grid-stride sequence.
-template <class Term>
-__global__ void sumKernel(unsigned count, Term term, double* partials) {
-  double sum = 0.0;
-  for (unsigned e = blockIdx.x * blockDim.x + threadIdx.x; e < count; e += gridDim.x * blockDim.x)
-    sum += term(e);
-  blockSumToPartial(sum, partials);
-}
-
-__global__ void finishSumKernel(const double* partials, unsigned count, double* out) {
-  __shared__ double shared[kFinishBlock];
-  double sum = 0.0;
-  for (unsigned p = threadIdx.x; p < count; p += blockDim.x) sum += partials[p];
-  shared[threadIdx.x] = sum;
-  __syncthreads();
-  for (int s = kFinishBlock / 2; s > 0; s >>= 1) {
-    if (static_cast<int>(threadIdx.x) < s) shared[threadIdx.x] += shared[threadIdx.x + s];
-    __syncthreads();
-  }
-  if (threadIdx.x == 0) *out = shared[0];
-}
-
-// *slot = sum over e < count of term(e).
-template <class Term>
-void sumInto(unsigned count, const Term& term, double* partials, double* slot) {
-  const unsigned blocks = reductionBlocks(count);
-  sumKernel<<<blocks, kBlock>>>(count, term, partials);
-  checkLaunch("sumKernel");
-  finishSumKernel<<<1, kFinishBlock>>>(partials, blocks, slot);
-  checkLaunch("finishSumKernel");
 }
 
 // ---- the reduction terms of the CG ----

@@ -71,7 +71,7 @@ set_tests_properties(gpu_backend PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEO
 
 # CUDA kernels against their CPU twins on random inputs; each test skips (GTEST_SKIP) without a GPU.
 if(BUBBLESIM_HAVE_CUDA)
-  foreach(twin poisson_mgpcg advection)
+  foreach(twin poisson_mgpcg advection viscosity_cg)
     add_executable(test_${twin}_gpu gpu/test_${twin}_gpu.cpp)
     target_link_libraries(test_${twin}_gpu PRIVATE bubblesim_cuda bubblesim_cpu bubblesim_core
                                                    GTest::gtest_main bubblesim_warnings)

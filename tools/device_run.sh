@@ -14,17 +14,25 @@ exec > >(tee -a "$log") 2>&1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv
 ldd "$bin/bubblesim" | grep "not found"
 
-for t in test_poisson_mgpcg_gpu test_advection_gpu; do
+for t in test_poisson_mgpcg_gpu test_advection_gpu test_viscosity_cg_gpu; do
   echo "== $t"
-  "$bin/tests/$t" 2>&1
+  timeout 120 "$bin/tests/$t" 2>&1
 done
 echo "== gpu_backend"
-python3 tests/gpu/test_gpu_backend.py "$bin/bubblesim" 2>&1
+timeout 120 python3 tests/gpu/test_gpu_backend.py "$bin/bubblesim" 2>&1
 
 echo "== bench_advection"
-"$bin/bench_advection" --sizes 128,256 --repeat 20 --out "$out/bench_advection.csv" 2>&1
+timeout 150 "$bin/bench_advection" --sizes 128,256 --repeat 20 --out "$out/bench_advection.csv" 2>&1
 echo "== bench_poisson"
-"$bin/bench_poisson" --sizes 128,256 --repeat 5 --out "$out/bench_poisson.csv" 2>&1
+timeout 150 "$bin/bench_poisson" --sizes 128,256 --repeat 5 --out "$out/bench_poisson.csv" 2>&1
+
+echo "== hysing 1/40 (viscous), 3 frames, --backend cuda and cpu"
+for backend in cuda cpu; do
+  "$bin/bubblesim" run configs/validation/hysing_case1.json --backend "$backend" \
+    --set "/domain/resolution=[40,80]" \
+    --frames 1-3 --out "/tmp/hysing_$backend" 2>&1 | tail -2
+  cp "/tmp/hysing_$backend/report.json" "$out/hysing_${backend}_report.json" 2>/dev/null
+done
 
 for backend in cuda cpu; do
   echo "== default scene, --backend $backend"

@@ -226,8 +226,8 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
   RunReport report(folder + "/report.json", scene_info, machine);
   report.setEstimatedFrameBytes(static_cast<std::uint64_t>(std::llround(frame_size.bytes)));
 
+  StageResources resources;  // the stages' solvers: declared first, destroyed after the stages
   Simulation<D> sim(scene, std::move(state));
-  StageResources resources;
   addPlannedStages(sim, scene, backend, resources);
   const FrameWriter<D> writer(folder, scene.output, grid);
   Progress progress(range.first, range.last);

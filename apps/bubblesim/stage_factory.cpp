@@ -10,12 +10,14 @@
 #include "cpu/flow/projection.h"
 #include "cpu/flow/velocity_advection.h"
 #include "cpu/flow/viscosity.h"
+#include "cpu/flow/viscosity_cg.h"
 #include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/mlsls_tracker.h"
 
 #ifdef BUBBLESIM_HAVE_CUDA
 #include "cuda/advection.h"
 #include "cuda/poisson_mgpcg.h"
+#include "cuda/viscosity_cg.h"
 #endif
 
 namespace bubblesim {
@@ -62,7 +64,11 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
 #endif
       sim.addStage(std::make_unique<cpu::VelocityAdvection<D>>(scheme, std::move(advect)));
     } else if (name == "viscosity") {
-      sim.addStage(std::make_unique<cpu::Viscosity<D>>(scene));
+#ifdef BUBBLESIM_HAVE_CUDA
+      if (gpu) resources.viscosity = std::make_unique<cuda::ViscositySolverCuda>();
+#endif
+      if (!resources.viscosity) resources.viscosity = std::make_unique<cpu::ViscositySolverCpu>();
+      sim.addStage(std::make_unique<cpu::Viscosity<D>>(scene, *resources.viscosity));
     } else if (name == "projection") {
 #ifdef BUBBLESIM_HAVE_CUDA
       if (gpu) resources.poisson = std::make_unique<cuda::MgpcgSolverCuda>();
@@ -78,6 +84,7 @@ void addPlannedStages(Simulation<D>& sim, const Scene& scene, const Backend& bac
 
 std::size_t deviceBytesHeld(const StageResources& resources, const Backend& backend) {
   std::size_t bytes = resources.poisson ? resources.poisson->deviceBytes() : 0;
+  if (resources.viscosity) bytes += resources.viscosity->deviceBytes();
 #ifdef BUBBLESIM_HAVE_CUDA
   if (backend.name == "cuda") bytes += cuda::defaultAdvectionWorkspace().deviceBytes();
 #endif

@@ -6,16 +6,18 @@
 
 #include "apps/bubblesim/backend.h"
 #include "core/flow/poisson_solver.h"
+#include "core/flow/viscosity_solver.h"
 #include "core/sim/simulation.h"
 
 namespace bubblesim {
 
-// Owns what the stages share (the Poisson solver) for as long as the simulation runs.
+// Owns the backend's solvers the stages use for as long as the simulation runs.
 struct StageResources {
   std::unique_ptr<PoissonSolver> poisson;
+  std::unique_ptr<ViscositySolver> viscosity;
 };
 
-// Device memory the stages hold now (CUDA Poisson solver and advection workspace); 0 on the CPU.
+// Device memory the stages hold now (CUDA solvers and advection workspace); 0 on the CPU.
 std::size_t deviceBytesHeld(const StageResources& resources, const Backend& backend);
 
 template <int D>

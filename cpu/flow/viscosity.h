@@ -34,20 +34,20 @@
 // gradient). Wall-normal faces are 0 in every stencil and are not unknowns (left untouched);
 // boundary faces of open sides are unknowns.
 //
-// Each system (ρ_f/Δt + viscous part, SPD) is solved in double by Jacobi-preconditioned CG,
-// warm-started from the current velocity, to the relative residual ||b − Ax||₂/||b||₂ ≤
+// The step is a plain-data problem (core/flow/viscosity_solver.h): this stage gives μ per cell
+// and ρ_f per face, the backend's solver (cpu::ViscositySolverCpu, or cuda::ViscositySolverCuda
+// on the CUDA backend) assembles and solves, by Jacobi-preconditioned CG in double warm-started
+// from the current velocity, to the relative residual ||b − Ax||₂/||b||₂ ≤
 // method.pressure_tolerance in at most method.pressure_max_iterations iterations; otherwise
-// NumericalError with the frame, stage, component and residual. Sums are taken in a fixed
-// order (rows, then in sequence): bitwise the same result for any thread count. Working
-// memory: (5 + 1 + D) doubles per face of one component, and a float copy of u.
+// NumericalError with the frame, stage, component and residual.
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/flow/viscosity_solver.h"
 #include "core/scene/scene.h"
 #include "core/sim/stage.h"
 
@@ -56,6 +56,8 @@ namespace bubblesim::cpu {
 template <int D>
 class Viscosity : public Stage<D> {
  public:
+  // The solver is the backend's (it outlives the stage); without one, a CPU solver of its own.
+  Viscosity(const Scene& scene, ViscositySolver& solver);
   explicit Viscosity(const Scene& scene);
   std::string name() const override { return "viscosity"; }
   void run(SimState<D>& state, double dt) override;
@@ -65,36 +67,14 @@ class Viscosity : public Stage<D> {
   }
 
  private:
-  struct SolveResult {
-    int iterations = 0;
-    double relative_residual = 0.0;
-    bool converged = false;
-  };
-
-  bool isUnknown(int axis, const Index<D>& face) const;
-  double edgeViscosity(const Index<D>& face, int axis, int across) const;
-  double preStepVelocity(int axis, const Index<D>& face) const;
-  double transposeStress(const Index<D>& face, int axis) const;
-  void assemble(const SimState<D>& state, int axis, double dt);
-  double operatorRow(const std::vector<double>& x, std::size_t f, const Index<D>& face) const;
-  SolveResult solve();
+  Viscosity(const Scene& scene, std::unique_ptr<ViscositySolver> own_solver);
 
   const Scene& scene_;
-  std::array<std::array<bool, 2>, D> open_{};     // [axis][low/high]
-  std::array<std::array<bool, 2>, D> no_slip_{};  // [axis][low/high]
-
-  // Per run.
-  Grid<D> grid_;
-  std::vector<double> cell_viscosity_;  // μ of the cell's region
-  MacField<D> pre_step_;                // u before the stage (explicit part)
-
-  // The system of the component being solved, one entry per face of that component.
-  Index<D> lattice_ = Index<D>::Ones();          // its face lattice
-  std::array<std::size_t, D> stride_{};          // linear offset of a step along each axis
-  std::vector<double> diagonal_;                 // 1 on faces that are not unknowns
-  std::array<std::vector<double>, D> coupling_;  // μ_e/dx² between face f and f + e_b
-  std::vector<double> rhs_, solution_, residual_vector_, direction_, product_;
-  std::vector<double> row_sums_;
+  ViscositySolver* solver_;
+  std::unique_ptr<ViscositySolver> own_solver_;  // set only by the one-argument constructor
+  ViscosityProblem problem_;                     // boundary flags; the arrays below, per run
+  std::vector<double> cell_viscosity_;
+  std::vector<double> face_density_[D];
 
   int iterations_ = 0;   // max over the components of the last run
   double residual_ = 0;  // max relative residual of the last run
