@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/flow/flow_views.h"
 #include "core/particles/neighbour_grid.h"
 #include "core/particles/particle_set.h"
 #include "core/scene/scene.h"
@@ -126,13 +127,28 @@ template <int D>
 bool projectOntoLevelSet(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Vec<D>& x,
                          Vec<D>& normal);
 
+// How far the interface can have moved this substep: the velocity that carried the particles
+// and the substep. Given to the reconstruction, it keeps each band cell on its previous side
+// unless the zero level can have passed it (see reconstructLevelSet).
+struct InterfaceTravel {
+  ConstMacView velocity;
+  double dt = 0.0;
+};
+
 // Appendix B: φ_i from E_i in the band r_CP around the particles (box: the particles' bounds
 // grown by r_CP; the whole grid for `whole_grid`), ±band elsewhere with the sign of `previous`
-// (φ_i before the substep). Returns the number of fits that fell back below quadratic.
+// (φ_i before the substep). With `travel`, a band cell whose side disagrees with `previous`
+// keeps the previous side where |previous| > 0.5Δx + |u(x_c)|Δt: the particles moved with u, so
+// the zero level cannot have passed such a cell, and the flip is a sign read from a distant
+// particle's normal past the end of a surface (a thin sheet's edge, a tip). Left alone, the
+// overlap fix turns two such "inside" claims into a new zero level that reseeding fills with
+// particles: bubbles grew by new pieces beside them (docs/validation.md, extremes). Returns
+// the number of fits that fell back below quadratic.
 template <int D>
 std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& grid, float band,
                                 const MlslsSettings& settings, bool whole_grid,
-                                const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi);
+                                const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi,
+                                const InterfaceTravel* travel = nullptr);
 
 // Grid-to-particle for one region: normals from the particles' MLS fits, reseeding, removal.
 struct CorrectionCounts {

@@ -5,10 +5,13 @@
 // candidates beyond (the closest-point propagation of level-set reinitialisation); cells of the
 // box outside the band keep the side they were on.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "core/flow/views_of.h"
+#include "cpu/flow/advection.h"
 #include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/mls_surface.h"
 #include "cpu/tracking/mlsls_tracker.h"
@@ -38,12 +41,26 @@ void forEachNeighbour(const Index<D>& c, const Index<D>& m, const std::size_t st
   }
 }
 
+// The zero level's own error (reconstruction, redistancing) in cells, on top of the travel:
+// a cell within it of the previous interface may change sides at rest.
+constexpr double kSideTolerance = 0.5;
+
+// |u(x)| Δt: how far the flow carried the interface near x this substep.
+template <int D>
+double travelAt(const InterfaceTravel& travel, const Vec<D>& x) {
+  std::array<double, 3> at{0.0, 0.0, 0.0};
+  for (int a = 0; a < D; ++a) at[a] = x[a];
+  const std::array<double, 3> u = sampleVelocity(travel.velocity, at);
+  return std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) * travel.dt;
+}
+
 }  // namespace
 
 template <int D>
 std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& grid, float band,
                                 const MlslsSettings& settings, bool whole_grid,
-                                const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi) {
+                                const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi,
+                                const InterfaceTravel* travel) {
   const double dx = grid.dx();
   const double r_cp = band;
   const int reach = static_cast<int>(std::ceil(r_cp / dx)) + 1;
@@ -205,6 +222,10 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
     // fills with particles (vortex in a box, docs/validation.md).
     if (proj.clamped || fits[static_cast<std::size_t>(slot[p])].degree < 2)
       value = particles.normal[p].dot(to_particle) < 0 ? -std::abs(value) : std::abs(value);
+    const double before = previous.value(phi.cellAt(n));
+    if (travel && (value < 0) != (before < 0) &&
+        std::abs(before) > kSideTolerance * dx + travelAt(*travel, x))
+      value = -value;
     phi.setStored(n, static_cast<float>(value));
   }
 
@@ -249,13 +270,14 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
 }
 
 template <int D>
-void ParticleToGrid<D>::run(SimState<D>& state, double) {
+void ParticleToGrid<D>::run(SimState<D>& state, double dt) {
+  const InterfaceTravel travel{constView(state.velocity), dt};
   InterfaceState<D>& in = state.interfaces;
   std::size_t particles = 0, band_cells = 0, fallbacks = 0;
   for (std::size_t id = 0; id < in.phi.size(); ++id) {
     RegionalLevelSet<D> rebuilt;
     fallbacks += reconstructLevelSet(state.particles[id], state.grid, in.band, this->settings_,
-                                     id == 0, in.phi[id], rebuilt);
+                                     id == 0, in.phi[id], rebuilt, &travel);
     in.phi[id] = std::move(rebuilt);
     particles += state.particles[id].size();
   }
@@ -270,10 +292,10 @@ void ParticleToGrid<D>::run(SimState<D>& state, double) {
 
 template std::size_t reconstructLevelSet<2>(const ParticleSet<2>&, const Grid<2>&, float,
                                             const MlslsSettings&, bool, const RegionalLevelSet<2>&,
-                                            RegionalLevelSet<2>&);
+                                            RegionalLevelSet<2>&, const InterfaceTravel*);
 template std::size_t reconstructLevelSet<3>(const ParticleSet<3>&, const Grid<3>&, float,
                                             const MlslsSettings&, bool, const RegionalLevelSet<3>&,
-                                            RegionalLevelSet<3>&);
+                                            RegionalLevelSet<3>&, const InterfaceTravel*);
 template class ParticleToGrid<2>;
 template class ParticleToGrid<3>;
 

@@ -9,6 +9,8 @@
 #include <random>
 #include <type_traits>
 
+#include "core/flow/views_of.h"
+#include "core/grid/mac_field.h"
 #include "cpu/tracking/mls_surface.h"
 #include "cpu/tracking/mlsls_tracker.h"
 
@@ -236,6 +238,37 @@ TEST(TestMlsSurface, SphereBandReconstructionMatchesExactDistance) {
   EXPECT_LT(worst, 1e-2 * dx);
   // Far from the band: +band outside, -band inside.
   EXPECT_EQ(phi.value(grid.cellContaining(centre)), -band);
+}
+
+// A short sheet of stray particles beyond a circle, normals towards it: past the sheet's far
+// side the closest particle's normal says "inside" up to r_CP away, where the circle's previous
+// level set says "outside" by several cells. At rest the interface cannot have moved there:
+// with the travel given, those cells keep their side (without it they do not: the claim that
+// the overlap fix used to turn into a new piece of bubble).
+TEST(TestMlsSurface, FarBandCellsKeepTheirSideWhereTheInterfaceCannotHaveMoved) {
+  const Grid<2> grid = unitGrid<2>(48);
+  const double dx = grid.dx(), radius = 6 * dx;
+  const Vec<2> centre(0.5, 0.5);
+  const float band = static_cast<float>(4.5 * dx);
+  const RegionalLevelSet<2> exact = sphereLevelSet(grid, centre, radius, band);
+  MlslsSettings settings;
+  ParticleSet<2> set = seedParticles(exact, grid, settings, 1, 0);
+  for (int k = -3; k <= 3; ++k)
+    set.add(Vec<2>(centre[0] + radius + 3 * dx, centre[1] + 0.1 * k * dx), Vec<2>(-1.0, 0.0));
+  const MacField<2> at_rest(grid);
+  const InterfaceTravel travel{constView(at_rest), 0.01};
+  auto wrongSides = [&](const InterfaceTravel* given) {
+    RegionalLevelSet<2> phi;
+    reconstructLevelSet(set, grid, band, settings, false, exact, phi, given);
+    int wrong = 0;
+    phi.forEachCell([&](const Index<2>& c) {
+      const double d = (grid.cellCenter(c) - centre).norm() - radius;
+      if (d > 0.5 * dx && phi.value(c) < 0) ++wrong;
+    });
+    return wrong;
+  };
+  EXPECT_GT(wrongSides(nullptr), 3);
+  EXPECT_EQ(wrongSides(&travel), 0);
 }
 
 TEST(TestMlsSurface, ReseedingKeepsEveryInterfaceCellPopulated) {
