@@ -32,6 +32,7 @@ def drift(binary, tracker, variant, seed, max_seconds):
     run = {"case": "extremes", "tracker": tracker, "resolution": 48, "variant": variant}
     doc = study_accuracy_speed.extremes_scene(run)
     doc["method"]["tracker"] = tracker
+    doc["domain"]["resolution"] = run["resolution"]
     doc["seed"] = seed
     with tempfile.TemporaryDirectory(prefix="bubblesim_extremes_") as tmp:
         path = os.path.join(tmp, "scene.json")
