@@ -33,7 +33,8 @@ TINY_BUBBLE = 0.20  # radius 1.5 cells
 SWIRL = 0.15  # a 3 m/s swirl that stretches the bubble over 3 frames
 STATIC = 0.01  # a bubble at rest
 # The mlsls bubble in a 3 m/s swirl over 12 frames at 48^2: 2.1e-2 at fe9bd3e, 3.4e-2 at b560fc4
-# (the flow is chaotic at this size: any change to the tracker moves it); 1.55 before fe9bd3e.
+# (the flow is chaotic at this size: any change to the tracker moves it), 8.2e-2 at 5485bd6;
+# 1.55 before fe9bd3e.
 SWIRL_830_MLSLS = 0.10
 SWIRL_ENERGY = 2.5  # most substeps in a frame / substeps in the first frame (speed ratio)
 
