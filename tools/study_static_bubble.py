@@ -2,12 +2,15 @@
 """Static drop at La = 12000 (REFERENCES.md §4, Popinet 2009): spurious currents over tau.
 
     /usr/bin/python3 tools/study_static_bubble.py build/bubblesim [--trackers levelset,mlsls]
-        [--resolution 32] [--threads 1]
+        [--resolution 32] [--threads 1] [--dimension 2|3] [--reuse DIR]
 
-Runs configs/validation/static_bubble_2d.json (D = 0.8, sigma = 1, rho = 1, mu from La, to
-tau = t mu / D^2 = 1) per tracker; from every frame's velocity grid takes max|u| sqrt(D/sigma)
-and from the report the drop's area change; writes docs/validation/static_bubble_2d.{csv,md}.
-Target (issue #3): max|u| sqrt(D/sigma) <= 1e-6 at tau = 1 with D/dx = 25.6 (32 cells).
+Runs configs/validation/static_bubble_{2d,3d}.json (D = 0.8, sigma = 1, rho = 1, mu from La,
+to tau = t mu / D^2 = 1) per tracker; from every frame's velocity grid takes max|u| sqrt(D/sigma)
+and from the report the drop's area (volume) change; writes
+docs/validation/static_bubble_{2d,3d}.{csv,md}. With --reuse, reads DIR/<tracker>/report.json
+of an earlier `bubblesim run` of the same scene instead of running (the 3D case takes an hour
+with levelset on a 2-core machine). Target (issue #3): max|u| sqrt(D/sigma) <= 1e-6 at tau = 1
+with D/dx = 25.6 (32 cells).
 """
 import argparse
 import json
@@ -21,7 +24,6 @@ import study_accuracy_speed  # noqa: E402  (max_speed from a frame's velocity gr
 import study_common  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENE = os.path.join(ROOT, "configs", "validation", "static_bubble_2d.json")
 DIAMETER, SIGMA, MU = 0.8, 1.0, 0.0081650
 
 
@@ -32,20 +34,30 @@ def main():
     parser.add_argument("--resolution", type=int, default=32)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--max-seconds", type=float, default=1800)
+    parser.add_argument("--dimension", type=int, choices=[2, 3], default=2)
+    parser.add_argument("--reuse", help="folder of earlier runs, one subfolder per tracker")
     args = parser.parse_args()
+    name = f"static_bubble_{args.dimension}d"
+    scene = os.path.join(ROOT, "configs", "validation", name + ".json")
+    area0 = (math.pi * (DIAMETER / 2) ** 2 if args.dimension == 2
+             else 4 / 3 * math.pi * (DIAMETER / 2) ** 3)
     rows, summary = [], []
     for tracker in args.trackers.split(","):
         with tempfile.TemporaryDirectory() as out:
-            command = [args.binary, "run", SCENE, "--out", out, "--backend", "cpu",
-                       "--threads", str(args.threads), "--set", f"/method/tracker={tracker}",
-                       "--set", f"/domain/resolution={args.resolution}"]
-            failure, wall = study_common.timed_run(command, args.max_seconds)
-            if failure:
-                summary.append((tracker, failure))
-                continue
+            if args.reuse:
+                out = os.path.join(args.reuse, tracker)
+                with open(os.path.join(out, "report.json")) as f:
+                    wall = sum(frame["wall_s"] for frame in json.load(f)["frames"])
+            else:
+                command = [args.binary, "run", scene, "--out", out, "--backend", "cpu",
+                           "--threads", str(args.threads), "--set", f"/method/tracker={tracker}",
+                           "--set", f"/domain/resolution={args.resolution}"]
+                failure, wall = study_common.timed_run(command, args.max_seconds)
+                if failure:
+                    summary.append((tracker, failure))
+                    continue
             with open(os.path.join(out, "report.json")) as f:
                 report = json.load(f)
-            area0 = math.pi * (DIAMETER / 2) ** 2
             for frame in report["frames"]:
                 drop = next(r for r in frame["regions"] if r["name"] == "drop")
                 rows.append((tracker, frame["time"], frame["time"] * MU / DIAMETER ** 2,
@@ -56,16 +68,17 @@ def main():
                             f"{wall:.0f}"))
             print(tracker, summary[-1], flush=True)
     folder = os.path.join(ROOT, "docs", "validation")
-    with open(os.path.join(folder, "static_bubble_2d.csv"), "w") as f:
+    with open(os.path.join(folder, name + ".csv"), "w") as f:
         f.write("tracker,t,tau,max_u_scaled,area_change\n")
         for r in rows:
             f.write(f"{r[0]},{r[1]:.4f},{r[2]:.4f},{r[3]:.4e},{r[4]:.4e}\n")
-    with open(os.path.join(folder, "static_bubble_2d.md"), "w") as f:
-        f.write("# Static drop, La = 12000 (REFERENCES.md §4)\n\n")
+    with open(os.path.join(folder, name + ".md"), "w") as f:
+        f.write(f"# Static drop, La = 12000, {args.dimension}D (REFERENCES.md §4)\n\n")
         f.write(f"Produced by `tools/study_static_bubble.py {' '.join(sys.argv[1:])}` on "
                 f"{study_common.machine_description()}; D/dx = {0.8 * args.resolution:g}, "
-                "to tau = 1. Series: static_bubble_2d.csv.\n\n")
-        f.write("| tracker | max\\|u\\| sqrt(D/σ) at τ = 1 | max \\|ΔA\\|/A | wall s |\n")
+                f"to tau = 1. Series: {name}.csv.\n\n")
+        measure = "A" if args.dimension == 2 else "V"
+        f.write(f"| tracker | max\\|u\\| sqrt(D/σ) at τ = 1 | max \\|Δ{measure}\\|/{measure} | wall s |\n")
         f.write("|---|---|---|---|\n")
         for s in summary:
             f.write("| " + " | ".join(s) + (" | | |" if len(s) == 2 else " |") + "\n")
