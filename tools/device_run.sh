@@ -22,9 +22,9 @@ echo "== gpu_backend"
 timeout 120 python3 tests/gpu/test_gpu_backend.py "$bin/bubblesim" 2>&1
 
 echo "== bench_advection"
-timeout 150 "$bin/bench_advection" --sizes 128,256 --repeat 20 --out "$out/bench_advection.csv" 2>&1
+timeout 150 "$bin/bench_advection" --sizes 128,256 --repeat 10 --out "$out/bench_advection.csv" 2>&1
 echo "== bench_poisson"
-timeout 150 "$bin/bench_poisson" --sizes 128,256 --repeat 5 --out "$out/bench_poisson.csv" 2>&1
+timeout 150 "$bin/bench_poisson" --sizes 128,256 --repeat 3 --out "$out/bench_poisson.csv" 2>&1
 
 echo "== hysing 1/40 (viscous), 3 frames, --backend cuda and cpu"
 for backend in cuda cpu; do
@@ -37,7 +37,7 @@ done
 for backend in cuda cpu; do
   echo "== default scene, --backend $backend"
   time "$bin/bubblesim" run --backend "$backend" --out "/tmp/default_$backend" \
-    --frames 1-12 2>&1 | grep -E "frame|done|error|stages"
+    --frames 1-6 2>&1 | grep -E "frame|done|error|stages"
   cp "/tmp/default_$backend/report.json" "$out/default_${backend}_report.json" 2>/dev/null
 done
 exit 0
