@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -163,8 +164,10 @@ TEST_F(ViscosityGpu, SolveMatchesTheCpu) {
 }
 
 TEST_F(ViscosityGpu, TooLittleDeviceMemoryIsAClearError) {
-  // 2^30 cells would need tens of GiB per component lattice in double: more than any H100 holds
-  // besides everything else; the message names the bytes needed and available.
+  // 1200³ cells (1.7e9 faces per component, under the kernels' 2^31 limit that checkProblem
+  // enforces first) need about 207 GB of device memory: more than an H100 or H200 holds; the
+  // message names the bytes needed and available. The arrays of `huge` still point at the 4³
+  // problem's: reserve() throws before anything is uploaded.
   RandomProblem small(3, 4, 4, 4, 3);
   ViscosityProblem huge = small.problem;
   huge.shape.n[0] = huge.shape.n[1] = huge.shape.n[2] = 1200;
