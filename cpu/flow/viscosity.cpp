@@ -24,17 +24,11 @@ bool anyViscous(const RegionTable& table) {
 template <int D>
 void fillFaceDensity(const InterfaceState<D>& in, const Grid<D>& grid, int axis,
                      std::vector<double>& density) {
-  const Index<D> size = grid.faceResolution(axis);
   density.resize(grid.faceCount(axis));
-  std::ptrdiff_t faces = static_cast<std::ptrdiff_t>(density.size());
+  const std::ptrdiff_t faces = static_cast<std::ptrdiff_t>(density.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t f = 0; f < faces; ++f) {
-    Index<D> face;
-    std::ptrdiff_t rest = f;
-    for (int b = 0; b < D; ++b) {
-      face[b] = static_cast<int>(rest % size[b]);
-      rest /= size[b];
-    }
+    const Index<D> face = grid.faceFromLinear(axis, static_cast<std::size_t>(f));
     Index<D> below = face;
     below[axis] -= 1;
     density[static_cast<std::size_t>(f)] = face[axis] == 0 ? in.table[in.chi(face)].density
