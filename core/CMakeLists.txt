@@ -53,6 +53,7 @@ add_library(bubblesim_io STATIC
   io/atomic_file.cpp
   io/checkpoint.cpp
   io/frame_writer.cpp
+  io/particle_points.cpp
   io/run_report.cpp
   io/machine_info.cpp
   io/process_memory.cpp

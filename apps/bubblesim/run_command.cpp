@@ -197,7 +197,8 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
   if (std::any_of(plan.begin(), plan.end(),
                   [](const PlannedStage& s) { return s.name == "interface_curvature"; }))
     state.interface_curvature = MacField<D>(grid);
-  const FrameSizeEstimate frame_size = estimateFrameSize(state.interfaces, scene.output, grid);
+  const FrameSizeEstimate frame_size =
+      estimateFrameSize(state.interfaces, scene.output, scene.method.particles_per_cell, grid);
 
   // Nothing is created on disk before the scene has passed every check.
   std::string folder = !options.out.empty()           ? options.out
@@ -297,8 +298,13 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     if (f >= range.first) {
       const FrameInfo info{stats.frame, stats.time, scene.name, scene.hash};
       try {
-        record.file = writer.write(sim.state().interfaces, sim.state().velocity, info);
+        record.file =
+            writer.write(sim.state().interfaces, sim.state().velocity, sim.state().particles, info);
         record.bytes = fileBytes(record.file);
+        if (scene.output.particles) {
+          record.particles_file = writer.particlesPathFor(stats.frame);
+          record.bytes += fileBytes(record.particles_file);
+        }
       } catch (const std::exception& e) {
         report.setStatus(std::string("failed: ") + e.what());
         report.write();

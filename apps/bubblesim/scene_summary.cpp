@@ -41,13 +41,14 @@ FrameSizeEstimate printRegions(const Scene& scene, std::ostream& out) {
       out << "  WARNING: more than /time/max_substeps = " << scene.time.max_substeps;
     out << "\n";
   }
-  return estimateFrameSize(state, scene.output, grid);
+  return estimateFrameSize(state, scene.output, scene.method.particles_per_cell, grid);
 }
 
 template <int D>
 FrameSizeEstimate outputFrame(const Scene& scene) {
   const Grid<D> grid = sceneGrid<D>(scene);
-  return estimateFrameSize(buildInitialInterfaces<D>(scene, grid), scene.output, grid);
+  return estimateFrameSize(buildInitialInterfaces<D>(scene, grid), scene.output,
+                           scene.method.particles_per_cell, grid);
 }
 
 }  // namespace
@@ -105,10 +106,13 @@ void printSceneSummary(const Scene& scene, std::ostream& out, double max_memory)
   if (scene.output.surface) out << " surface";
   if (scene.output.regions) out << " one-per-region";
   if (scene.output.velocity) out << " vel";
-  out << ", files " << scene.output.prefix << ".NNNN.vdb\n";
+  out << ", files " << scene.output.prefix << ".NNNN.vdb";
+  if (scene.output.particles) out << " and " << scene.output.prefix << "_particles.NNNN.vdb";
+  out << "\n";
   out << "output size:  about " << std::llround(frame.bytes) << " bytes per frame ("
-      << formatBytes(frame.bytes) << "; " << frame.voxels << " voxels in " << frame.leaves
-      << " leaves of " << frame.grids << " grid(s), before compression), "
+      << formatBytes(frame.bytes) << "; " << frame.voxels << " voxels"
+      << (scene.output.particles ? " and " + std::to_string(frame.points) + " particles" : "")
+      << " in " << frame.leaves << " leaves of " << frame.grids << " grid(s), before compression), "
       << std::llround(frame.bytes * scene.time.frames) << " bytes for " << scene.time.frames
       << " frames\n";
 }

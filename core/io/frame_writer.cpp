@@ -10,6 +10,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/io_error.h"
+#include "core/io/particle_points.h"
 
 #ifndef BUBBLESIM_VERSION
 #define BUBBLESIM_VERSION "0.0.0"
@@ -75,6 +76,40 @@ class GridCount {
   template <typename Active>
   void add(const Index<D>& lo, const Index<D>& hi, Active&& active, FrameSizeEstimate& total,
            double value_bytes) {
+    const auto [voxels, leaves] = count(lo, hi, active);
+    total.grids += 1;
+    total.voxels += voxels;
+    total.leaves += leaves;
+    total.bytes += kGridBytes + static_cast<double>(voxels) * value_bytes +
+                   static_cast<double>(leaves) * kLeafBytes;
+  }
+
+  // The particle file: n_seed points in each cell the interface of a region crosses
+  // (|φ_i| < Δx/2; an upper bound, removal thins them to about half), position, normal and region
+  // id each, in one point grid.
+  void addParticles(const InterfaceState<D>& interfaces, int particles_per_cell, double dx,
+                    FrameSizeEstimate& total) {
+    const float near = static_cast<float>(0.5 * dx);
+    std::size_t points = 0, leaves = 0;
+    for (const RegionalLevelSet<D>& phi : interfaces.phi) {
+      const auto [cells, region_leaves] = count(
+          phi.lo(), phi.hi(), [&](const Index<D>& c) { return std::abs(phi.value(c)) < near; });
+      points += cells * static_cast<std::size_t>(particles_per_cell);
+      leaves += region_leaves;
+    }
+    constexpr double kPointBytes = 2 * 3 * sizeof(float) + sizeof(int);  // P, N, region
+    total.grids += 1;
+    total.points += points;
+    total.leaves += leaves;
+    total.bytes += kGridBytes + static_cast<double>(points) * kPointBytes +
+                   static_cast<double>(leaves) * kLeafBytes;
+  }
+
+ private:
+  // Voxels of [lo, hi) for which `active` holds, and the 8³ leaf nodes they touch.
+  template <typename Active>
+  std::pair<std::size_t, std::size_t> count(const Index<D>& lo, const Index<D>& hi,
+                                            Active&& active) const {
     std::size_t leaf_count = 1;
     for (int a = 0; a < D; ++a) leaf_count *= static_cast<std::size_t>(leaf_res_[a]);
     std::vector<char> leaf_used(leaf_count, 0);
@@ -89,14 +124,9 @@ class GridCount {
         ++leaves;
       }
     });
-    total.grids += 1;
-    total.voxels += voxels;
-    total.leaves += leaves;
-    total.bytes += kGridBytes + static_cast<double>(voxels) * value_bytes +
-                   static_cast<double>(leaves) * kLeafBytes;
+    return {voxels, leaves};
   }
 
- private:
   static constexpr int kLeafDim = 8;  // openvdb::FloatTree::LeafNodeType::DIM
   // Measured on OpenVDB 10 files: per leaf its value mask twice and a selection mask with
   // per-chunk headers; per grid the name, transform, metadata and the upper tree levels.
@@ -104,6 +134,31 @@ class GridCount {
   static constexpr double kGridBytes = 10000.0;
   std::array<int, 3> leaf_res_{1, 1, 1};
 };
+
+// Writes `grids` to a hidden temporary file, reads every grid back (io::File::write does not
+// check the stream) and only then renames it to `path`; on failure nothing is left behind.
+void writeVerified(const std::string& path, const openvdb::GridPtrVec& grids,
+                   const openvdb::MetaMap& meta) {
+  const std::string temporary = temporaryPathFor(path);
+  try {
+    openvdb::io::File file(temporary);
+    file.write(grids, meta);
+    file.close();
+    openvdb::io::File check(temporary);
+    check.open();
+    std::set<std::string> found;
+    for (auto it = check.beginName(); it != check.endName(); ++it) found.insert(it.gridName());
+    for (const auto& g : grids) {
+      if (!found.count(g->getName())) throw IoError("grid \"" + g->getName() + "\" is missing");
+      check.readGrid(g->getName());
+    }
+    check.close();
+  } catch (const std::exception& e) {
+    std::remove(temporary.c_str());
+    throw IoError(path + ": writing the frame failed: " + e.what());
+  }
+  commitTemporary(temporary, path);
+}
 
 }  // namespace
 
@@ -139,7 +194,13 @@ std::string FrameWriter<D>::pathFor(int frame) const {
 }
 
 template <int D>
+std::string FrameWriter<D>::particlesPathFor(int frame) const {
+  return folder_ + "/" + fileName(spec_.prefix + "_particles", frame);
+}
+
+template <int D>
 std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const MacField<D>& velocity,
+                                  const std::vector<ParticleSet<D>>& particles,
                                   const FrameInfo& info) const {
   openvdb::GridPtrVec grids;
   const Index<D> all_lo = Index<D>::Zero();
@@ -182,33 +243,19 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   meta.insertMeta("scene_hash", openvdb::StringMetadata(info.scene_hash));
   meta.insertMeta("bubblesim_version", openvdb::StringMetadata(bubblesimVersion()));
 
+  // The particles go to a file of their own: pyopenvdb's readAll (and some importers) refuse a
+  // file holding a point grid. Written first, so that a frame file implies its particle file.
+  if (spec_.particles)
+    writeVerified(particlesPathFor(info.frame),
+                  {particlePointGrid<D>(particles, interfaces.table, impl_->transform)}, meta);
   const std::string path = pathFor(info.frame);
-  const std::string temporary = temporaryPathFor(path);
-  try {
-    openvdb::io::File file(temporary);
-    file.write(grids, meta);
-    file.close();
-    // io::File::write does not check the stream: read the file back before it replaces anything.
-    openvdb::io::File check(temporary);
-    check.open();
-    std::set<std::string> found;
-    for (auto it = check.beginName(); it != check.endName(); ++it) found.insert(it.gridName());
-    for (const auto& g : grids) {
-      if (!found.count(g->getName())) throw IoError("grid \"" + g->getName() + "\" is missing");
-      check.readGrid(g->getName());
-    }
-    check.close();
-  } catch (const std::exception& e) {
-    std::remove(temporary.c_str());
-    throw IoError(path + ": writing the frame failed: " + e.what());
-  }
-  commitTemporary(temporary, path);
+  writeVerified(path, grids, meta);
   return path;
 }
 
 template <int D>
 FrameSizeEstimate estimateFrameSize(const InterfaceState<D>& interfaces, const OutputSpec& spec,
-                                    const Grid<D>& grid) {
+                                    int particles_per_cell, const Grid<D>& grid) {
   FrameSizeEstimate total;
   GridCount<D> count(grid);
   const float background = static_cast<float>(3.0 * grid.dx());  // as levelSetGrid()
@@ -230,14 +277,15 @@ FrameSizeEstimate estimateFrameSize(const InterfaceState<D>& interfaces, const O
   if (spec.velocity)
     count.add(
         all_lo, all_hi, [](const Index<D>&) { return true; }, total, 3 * sizeof(float));
+  if (spec.particles) count.addParticles(interfaces, particles_per_cell, grid.dx(), total);
   return total;
 }
 
 template class FrameWriter<2>;
 template class FrameWriter<3>;
-template FrameSizeEstimate estimateFrameSize<2>(const InterfaceState<2>&, const OutputSpec&,
+template FrameSizeEstimate estimateFrameSize<2>(const InterfaceState<2>&, const OutputSpec&, int,
                                                 const Grid<2>&);
-template FrameSizeEstimate estimateFrameSize<3>(const InterfaceState<3>&, const OutputSpec&,
+template FrameSizeEstimate estimateFrameSize<3>(const InterfaceState<3>&, const OutputSpec&, int,
                                                 const Grid<3>&);
 
 }  // namespace bubblesim

@@ -45,8 +45,9 @@ struct FrameRecord {
   std::map<std::string, double> diagnostics;  // e.g. "projection.pressure_iterations"
   std::vector<RegionVolume> regions;
   FrameMemory memory;
-  std::string file;         // empty when the frame was simulated but not written (--frames)
-  std::uint64_t bytes = 0;  // size of `file`
+  std::string file;            // empty when the frame was simulated but not written (--frames)
+  std::string particles_file;  // empty unless output.grids.particles
+  std::uint64_t bytes = 0;     // size of `file` and `particles_file`
 };
 
 class RunReport {

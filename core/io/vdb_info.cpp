@@ -3,6 +3,8 @@
 #include <sys/stat.h>
 
 #include <openvdb/openvdb.h>
+#include <openvdb/points/PointCount.h>
+#include <openvdb/points/PointDataGrid.h>
 
 #include "core/io/io_error.h"
 #include "core/scene/scene_source.h"
@@ -45,6 +47,13 @@ void describeVdbFile(const std::string& path, std::ostream& out) {
       if (g->getGridClass() == openvdb::GRID_LEVEL_SET)
         if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(g))
           out << "    background " << f->background() << "\n";
+      if (auto points = openvdb::gridPtrCast<openvdb::points::PointDataGrid>(g)) {
+        out << "    points " << openvdb::points::pointCount(points->tree()) << ", attributes";
+        if (auto leaf = points->tree().cbeginLeaf())
+          for (const auto& [name, index] : leaf->attributeSet().descriptor().map())
+            out << " " << name;
+        out << "\n";
+      }
       printMeta(*g, "    ", out);
     }
     file.close();

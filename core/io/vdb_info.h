@@ -1,5 +1,6 @@
 // \brief `bubblesim info FILE.vdb`: the file's metadata and, per grid, name, class, value type,
-// voxel size, active voxels, index and world bounding boxes and metadata.
+// voxel size, active voxels, index and world bounding boxes and metadata; for a point grid the
+// number of points and the attribute names.
 #pragma once
 
 #include <ostream>

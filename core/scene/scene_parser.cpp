@@ -223,10 +223,6 @@ void parseOutput(JsonObject o, OutputSpec& out) {
   out.regions = g.boolean("regions", false);
   out.velocity = g.boolean("velocity", false);
   out.particles = g.boolean("particles", false);
-  if (out.particles)
-    throw SceneError(g.pointerOf("particles"),
-                     "not supported yet: particle output lands with the MLSLS particle tracker; "
-                     "set it to false");
   g.rejectUnknownKeys();
   o.rejectUnknownKeys();
 }
@@ -363,6 +359,10 @@ Scene parseScene(json document, const std::string& name) {
   parseBoundary(root.optionalObject("boundary"), d, scene);
   parseOutput(root.optionalObject("output"), scene.output);
   parseMethod(root.optionalObject("method"), scene.dimension, scene.method);
+  if (scene.output.particles && scene.method.tracker != TrackerKind::kMlsls)
+    throw SceneError("/output/grids/particles",
+                     "the levelset tracker has no particles: set /method/tracker to \"mlsls\" "
+                     "or this key to false");
 
   root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
   root.rejectNotSupportedYet("emitters", "bubble emitters");

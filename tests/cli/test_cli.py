@@ -314,7 +314,7 @@ class BadScenes(CliTestCase):
         self.assert_scene_fails(tiny(events=[]), "/events", "not supported yet")
         self.assert_scene_fails(tiny(emitters=[]), "/emitters", "not supported yet")
         self.assert_scene_fails(tiny(**{"output/grids": {"particles": True}}),
-                                "/output/grids/particles", "not supported yet")
+                                "/output/grids/particles", "levelset tracker has no particles")
 
 
 class BadInvocations(CliTestCase):
@@ -546,6 +546,34 @@ class GoodPaths(CliTestCase):
             self.assertAlmostEqual(bub["centroid"][0], x0 + 2 * row["time"], delta=0.1 / 16)
         with open(os.path.join(self.tmp, "out_kinematic", "scene.resolved.json")) as f:
             self.assertEqual(json.load(f)["velocity"]["prescribed"]["y"], "0")
+
+    def test_particle_output_with_mlsls(self):
+        """output.grids.particles writes the MLSLS particles as a point grid to a file of its own
+        per written frame; the level-set frame stays readable by pyopenvdb's readAll."""
+        scene = tiny(name="points", method={"tracker": "mlsls"},
+                     output={"prefix": "tinyp", "grids": {"particles": True}})
+        proc, report = self.run_report(scene, "--frames", "2-3")
+        out = os.path.join(self.tmp, "out_points")
+        self.assertEqual(sorted(n for n in os.listdir(out) if n.endswith(".vdb")),
+                         ["tinyp.0002.vdb", "tinyp.0003.vdb", "tinyp_particles.0002.vdb",
+                          "tinyp_particles.0003.vdb"])
+        self.assertNotIn("particles_file", report["frames"][0])  # frame 1: not written
+        for row in report["frames"][1:]:
+            self.assertEqual(row["particles_file"],
+                             os.path.join(out, "tinyp_particles.%04d.vdb" % row["frame"]))
+            self.assertEqual(row["bytes"], os.path.getsize(row["file"]) +
+                             os.path.getsize(row["particles_file"]))
+            self.assertGreater(row["memory"]["particle_bytes"], 0)
+        info = bubblesim("info", report["frames"][2]["particles_file"])
+        self.assertEqual(info.returncode, OK, info.stderr)
+        self.assertIn("- particles: class unknown, type ptdataidx32", info.stdout)
+        self.assertIn("attributes N P region", info.stdout)
+        self.assertIn("region_names = pool,bub", info.stdout)
+        points = int(info.stdout.split("points ")[1].split(",")[0])
+        self.assertGreater(points, 100)  # both regions sample a circle of 15 cells' perimeter
+        if vdb is not None:
+            grids, _ = vdb.readAll(report["frames"][2]["file"])
+            self.assertEqual([g.name for g in grids], ["surface"])
 
     def test_initial_velocity_starts_the_flow(self):
         scene = tiny(name="spun", gravity=[0, 0],

@@ -2,9 +2,12 @@
 
 #include <dirent.h>
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 
 #include <openvdb/openvdb.h>
+#include <openvdb/points/PointCount.h>
+#include <openvdb/points/PointDataGrid.h>
 
 #include "core/io/atomic_file.h"
 #include "core/io/frame_writer.h"
@@ -57,7 +60,7 @@ TEST(TestFrameWriter, WritesLevelSetsThatReadBackExactly) {
 
   const std::string folder = freshFolder("writer");
   const FrameWriter<3> writer(folder, scene.output, grid);
-  const std::string path = writer.write(st, u, FrameInfo{7, 0.25, "t", scene.hash});
+  const std::string path = writer.write(st, u, {}, FrameInfo{7, 0.25, "t", scene.hash});
   EXPECT_EQ(path, folder + "/frame.0007.vdb");
   EXPECT_EQ(listFolder(folder), std::vector<std::string>{"frame.0007.vdb"});  // no temp left
 
@@ -102,7 +105,8 @@ TEST(TestFrameWriter, TwoDimensionalScenesFillTheZeroLayer) {
   const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
   const std::string folder = freshFolder("writer2d");
   const FrameWriter<2> writer(folder, scene.output, grid);
-  const std::string path = writer.write(st, MacField<2>(grid), FrameInfo{1, 0.1, "t", scene.hash});
+  const std::string path =
+      writer.write(st, MacField<2>(grid), {}, FrameInfo{1, 0.1, "t", scene.hash});
   openvdb::initialize();
   openvdb::io::File file(path);
   file.open();
@@ -119,7 +123,86 @@ TEST(TestFrameWriter, UnwritableFolderIsAnIoErrorAndLeavesNothing) {
   const Grid<2> grid = sceneGrid<2>(scene);
   const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
   const FrameWriter<2> writer("/nonexistent_bubblesim_folder", scene.output, grid);
-  EXPECT_THROW(writer.write(st, MacField<2>(grid), FrameInfo{1, 0.1, "t", scene.hash}), IoError);
+  EXPECT_THROW(writer.write(st, MacField<2>(grid), {}, FrameInfo{1, 0.1, "t", scene.hash}),
+               IoError);
+}
+
+TEST(TestFrameWriter, ParticlesGoToTheirOwnFileAsAPointGrid) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["method"] = {{"tracker", "mlsls"}};
+  doc["output"] = {{"grids", {{"particles", true}}}};
+  const Scene scene = parseScene(doc, "t");
+  const Grid<2> grid = sceneGrid<2>(scene);
+  const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
+  // Region 1 ("bubble"): 200 particles on its circle (centre (0.5, 0.5), R = 0.2), outward
+  // normals; region 0 ("water"): 3 particles.
+  std::vector<ParticleSet<2>> particles(2);
+  const int count = 200;
+  for (int n = 0; n < count; ++n) {
+    const double angle = 2 * M_PI * n / count;
+    const Vec<2> normal(std::cos(angle), std::sin(angle));
+    particles[1].add(Vec<2>(0.5, 0.5) + 0.2 * normal, normal);
+  }
+  for (int n = 0; n < 3; ++n) particles[0].add(Vec<2>(0.1 + 0.2 * n, 0.9), Vec<2>(0.0, -1.0));
+
+  const std::string folder = freshFolder("writer_particles");
+  const FrameWriter<2> writer(folder, scene.output, grid);
+  const std::string path =
+      writer.write(st, MacField<2>(grid), particles, FrameInfo{3, 0.1, "t", scene.hash});
+  EXPECT_EQ(writer.particlesPathFor(3), folder + "/frame_particles.0003.vdb");
+  std::vector<std::string> files = listFolder(folder);
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"frame.0003.vdb", "frame_particles.0003.vdb"}));
+
+  openvdb::initialize();
+  openvdb::io::File frame(path);  // the level sets' file holds no point grid
+  frame.open();
+  EXPECT_FALSE(frame.hasGrid("particles"));
+  frame.close();
+  openvdb::io::File file(writer.particlesPathFor(3));
+  file.open();
+  EXPECT_EQ(file.getMetadata()->metaValue<int>("frame"), 3);
+  auto points = openvdb::gridPtrCast<openvdb::points::PointDataGrid>(file.readGrid("particles"));
+  file.close();
+  ASSERT_TRUE(points);
+  EXPECT_EQ(points->metaValue<std::string>("region_names"), "water,bubble");
+  EXPECT_EQ(openvdb::points::pointCount(points->tree()), static_cast<openvdb::Index64>(count + 3));
+  int on_circle = 0, in_water = 0;
+  for (auto leaf = points->tree().cbeginLeaf(); leaf; ++leaf) {
+    const openvdb::points::AttributeHandle<openvdb::Vec3f> position(leaf->constAttributeArray("P"));
+    const openvdb::points::AttributeHandle<openvdb::Vec3f> normal(leaf->constAttributeArray("N"));
+    const openvdb::points::AttributeHandle<int> region(leaf->constAttributeArray("region"));
+    for (auto index = leaf->beginIndexOn(); index; ++index) {
+      const openvdb::Vec3d x =
+          points->indexToWorld(index.getCoord().asVec3d() + position.get(*index));
+      const openvdb::Vec3f n = normal.get(*index);
+      EXPECT_NEAR(x.z(), 0.0, 1e-12);
+      EXPECT_NEAR(n.length(), 1.0, 1e-6);
+      if (region.get(*index) == 1) {
+        EXPECT_NEAR((x - openvdb::Vec3d(0.5, 0.5, 0.0)).length(), 0.2, 1e-6);
+        EXPECT_NEAR(n.dot(openvdb::Vec3f(x - openvdb::Vec3d(0.5, 0.5, 0.0)) / 0.2f), 1.0, 1e-5);
+        ++on_circle;
+      } else {
+        EXPECT_EQ(region.get(*index), 0);
+        EXPECT_NEAR(x.y(), 0.9, 1e-6);
+        ++in_water;
+      }
+    }
+  }
+  EXPECT_EQ(on_circle, count);
+  EXPECT_EQ(in_water, 3);
+
+  // The size estimate counts the particle file: n_seed points per cell a region's interface
+  // crosses, here two regions on one circle.
+  OutputSpec no_particles = scene.output;
+  no_particles.particles = false;
+  const FrameSizeEstimate with = estimateFrameSize(st, scene.output, 8, grid);
+  const FrameSizeEstimate without = estimateFrameSize(st, no_particles, 8, grid);
+  EXPECT_EQ(with.grids, without.grids + 1);
+  const double per_region = 8 * 2 * M_PI * 0.2 / grid.dx();  // n_seed × perimeter in cells
+  EXPECT_GT(static_cast<double>(with.points), 2 * 0.8 * per_region);
+  EXPECT_LT(static_cast<double>(with.points), 2 * 1.6 * per_region);
+  EXPECT_GT(with.bytes, without.bytes + 28.0 * static_cast<double>(with.points));
 }
 
 TEST(TestAtomicFile, FolderBelowAFileIsAnOutputError) {

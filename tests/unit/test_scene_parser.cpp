@@ -172,9 +172,16 @@ TEST(TestSceneParser, BlocksOfLaterStagesAreNotSupportedYet) {
     EXPECT_EQ(errorPointer(doc), std::string("/") + key);
     EXPECT_NE(errorText(doc).find("not supported yet"), std::string::npos);
   }
+}
+
+TEST(TestSceneParser, ParticleOutputNeedsTheMlslsTracker) {
   json doc = bubbleScene2D();
   doc["output"] = {{"grids", {{"particles", true}}}};
+  doc["method"]["tracker"] = "levelset";
   EXPECT_EQ(errorPointer(doc), "/output/grids/particles");
+  EXPECT_NE(errorText(doc).find("levelset tracker has no particles"), std::string::npos);
+  doc["method"]["tracker"] = "mlsls";
+  EXPECT_TRUE(parseScene(doc, "t").output.particles);
 }
 
 TEST(TestSceneParser, SchemaKeyIsAllowedAndDropped) {
