@@ -67,12 +67,16 @@ FrameStats Simulation<D>::advanceFrame(const std::atomic<bool>* stop) {
     }
     const TimeStepLimit limit = tightestLimit();
     const double remaining = end - state_.time;
-    const int substeps_left = scene_.time.max_substeps - stats.substeps;
-    if (limit.dt * substeps_left < remaining * (1 - 1e-9)) {
+    // The cap is reached, not predicted: a limit that is tight for a few substeps (a droplet's
+    // impact squeezing the air out below it) would, extrapolated, fail a frame that finishes
+    // well within the cap (configs/examples/droplet_3d.json: one substep's CFL dt implied 281
+    // substeps, the frame took 41).
+    if (stats.substeps >= scene_.time.max_substeps) {
       std::ostringstream msg;
       msg << "frame " << stats.frame << ": the " << limit.name << " limit (dt = " << limit.dt
           << " s) needs more than /time/max_substeps = " << scene_.time.max_substeps
-          << " substeps per frame; raise /time/max_substeps or /time/fps (shorter frames)";
+          << " substeps per frame (" << remaining
+          << " s of the frame left); raise /time/max_substeps or /time/fps (shorter frames)";
       throw NumericalError(msg.str());
     }
     const double dt = std::min(limit.dt, remaining);

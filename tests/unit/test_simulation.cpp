@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,15 +13,21 @@ namespace bubblesim {
 namespace {
 
 // A stage with a fixed limit that records the substeps it was given.
+// Records each substep's dt; its limit for substep k is limits[k], the last one from then on.
 class RecordingStage : public Stage<2> {
  public:
-  RecordingStage(double limit, std::vector<double>* steps) : limit_(limit), steps_(steps) {}
+  RecordingStage(std::vector<double> limits, std::vector<double>* steps)
+      : limits_(std::move(limits)), steps_(steps) {}
+  RecordingStage(double limit, std::vector<double>* steps)
+      : RecordingStage(std::vector<double>{limit}, steps) {}
   std::string name() const override { return "recording"; }
-  TimeStepLimit limit(const SimState<2>&) const override { return {limit_, "test_limit"}; }
+  TimeStepLimit limit(const SimState<2>&) const override {
+    return {limits_[std::min(steps_->size(), limits_.size() - 1)], "test_limit"};
+  }
   void run(SimState<2>&, double dt) override { steps_->push_back(dt); }
 
  private:
-  double limit_;
+  std::vector<double> limits_;
   std::vector<double>* steps_;
 };
 
@@ -74,7 +81,7 @@ TEST(TestSimulation, SubstepsFollowTheTightestLimitAndLandOnTheFrame) {
   EXPECT_EQ(sim.state().frame, 2);
 }
 
-TEST(TestSimulation, TooManySubstepsIsReportedBeforeRunning) {
+TEST(TestSimulation, TooManySubstepsFailTheFrameAtTheCap) {
   nlohmann::json doc = testing::bubbleScene2D();
   doc["time"] = {{"fps", 1}, {"max_substeps", 5}};
   const Scene scene = parseScene(doc, "t");
@@ -87,7 +94,19 @@ TEST(TestSimulation, TooManySubstepsIsReportedBeforeRunning) {
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("/time/max_substeps"), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(steps.empty());
+  EXPECT_EQ(steps.size(), 5u);  // the frame needs 10 substeps of 0.1 s: it fails at the cap
+}
+
+TEST(TestSimulation, ABriefTightLimitDoesNotFailAFrameThatFitsTheCap) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["time"] = {{"fps", 1}, {"max_substeps", 5}};
+  const Scene scene = parseScene(doc, "t");
+  std::vector<double> steps;
+  Simulation<2> sim(scene, initialState(scene));
+  // dt 0.01 s for one substep (alone it would need 100 per frame), then 0.5 s.
+  sim.addStage(std::make_unique<RecordingStage>(std::vector<double>{0.01, 0.5}, &steps));
+  sim.advanceFrame();
+  EXPECT_EQ(steps.size(), 3u);  // 0.01 + 0.5 + 0.49
 }
 
 TEST(TestSimulation, NanIsReportedWithFrameAndStage) {
