@@ -52,10 +52,10 @@ add_test(NAME stability_extremes
          COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/stability/test_extremes.py
                  $<TARGET_FILE:bubblesim>)
 set_tests_properties(stability_extremes PROPERTIES LABELS validation TIMEOUT 600)
-add_test(NAME foam_example
-         COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_foam_example.py
+add_test(NAME examples
+         COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_examples.py
                  $<TARGET_FILE:bubblesim>)
-set_tests_properties(foam_example PROPERTIES LABELS validation TIMEOUT 300)
+set_tests_properties(examples PROPERTIES LABELS validation TIMEOUT 300)
 
 add_test(NAME vdb_roundtrip
          COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/test_vdb_roundtrip.py

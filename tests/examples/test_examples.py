@@ -1,11 +1,15 @@
 #!/usr/bin/python3
-"""The shipped foam example (configs/examples/foam_2d.json, four touching gas bubbles in the
-Hysing case-1 fluids) runs with both trackers and behaves like foam: the bubbles keep their
-volume, rise together and stay in contact (their gas-gas films hold). The example failed with the
-levelset tracker (CFL blow-up at frame 19) and tripled its bubbles with mlsls while it used water
-and 24 cm air bubbles at 64², a breakup no tracker here resolves (docs/validation.md, foam).
+"""The shipped examples run and behave as they say.
 
-Usage: /usr/bin/python3 tests/examples/test_foam_example.py <path-to-bubblesim>
+- configs/examples/foam_2d.json (four touching gas bubbles in the Hysing case-1 fluids), with
+  both trackers: the bubbles keep their volume, rise together and stay in contact (their gas-gas
+  films hold). It failed with the levelset tracker (CFL, frame 19) and tripled its bubbles with
+  mlsls while it used water and 24 cm air bubbles at 64², a breakup no tracker here resolves
+  (docs/validation.md, foam example).
+- configs/examples/droplet_3d.json, first 4 frames: the droplet falls onto the bath and the run
+  goes through the impact (frame 3), which the per-substep max_substeps prediction used to fail.
+
+Usage: /usr/bin/python3 tests/examples/test_examples.py <path-to-bubblesim>
 """
 import json
 import math
@@ -16,16 +20,16 @@ import tempfile
 import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SCENE = os.path.join(ROOT, "configs", "examples", "foam_2d.json")
+EXAMPLES = os.path.join(ROOT, "configs", "examples")
 FRAMES = 8
 BINARY = None
 
 
-def run(tracker, out):
-    command = [BINARY, "run", SCENE, "--out", out, "--backend", "cpu", "--threads", "2",
-               "--frames", f"{FRAMES}-{FRAMES}", "--set", f'/method/tracker="{tracker}"']
-    if tracker == "levelset":
-        command += ["--set", "/output/grids/particles=false"]
+def run(scene, frames, out, *settings):
+    command = [BINARY, "run", os.path.join(EXAMPLES, scene), "--out", out, "--backend", "cpu",
+               "--threads", "2", "--frames", f"{frames}-{frames}"]
+    for setting in settings:
+        command += ["--set", setting]
     proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
     if proc.returncode != 0:
         raise AssertionError(f"{' '.join(command)} exited {proc.returncode}: {proc.stderr}")
@@ -36,7 +40,10 @@ def run(tracker, out):
 class FoamExample(unittest.TestCase):
     def check(self, tracker, volume_bound):
         with tempfile.TemporaryDirectory(prefix="bubblesim_foam_") as out:
-            report = run(tracker, out)
+            settings = [f'/method/tracker="{tracker}"']
+            if tracker == "levelset":
+                settings.append("/output/grids/particles=false")
+            report = run("foam_2d.json", FRAMES, out, *settings)
             written = sorted(n for n in os.listdir(out) if n.endswith(".vdb"))
         self.assertEqual(report["status"], "complete")
         self.assertEqual(len(report["frames"]), FRAMES)
@@ -69,6 +76,24 @@ class FoamExample(unittest.TestCase):
     def test_levelset(self):
         # Measured when written: drift -0.78% to +0.27%, rise 0.013-0.028, gaps -0.07 to -0.04.
         self.check("levelset", 0.03)
+
+
+class DropletExample(unittest.TestCase):
+    def test_droplet_falls_onto_the_bath(self):
+        with tempfile.TemporaryDirectory(prefix="bubblesim_droplet_") as out:
+            report = run("droplet_3d.json", 4, out)
+        self.assertEqual(report["status"], "complete")
+        frames = [{r["name"]: r for r in f["regions"]} for f in report["frames"]]
+        liquid = [f["bath"]["volume"] + f["droplet"]["volume"] for f in frames]
+        heights = [f["droplet"]["centroid"][1] for f in frames]
+        print("droplet: centroid y (mm) " + " ".join(f"{1e3 * y:.2f}" for y in heights)
+              + "; liquid volume vs frame 1 " + " ".join(f"{v / liquid[0] - 1:+.2%}" for v in liquid)
+              + "; substeps " + " ".join(str(f["substeps"]) for f in report["frames"]))
+        # Measured when written: 21.37, 13.71, 13.54, 14.36 mm (released at 28 mm, the bath at
+        # 15 mm); liquid +0.72%, +0.52%, +0.46% after frame 1; substeps 29, 32, 41, 39.
+        self.assertLess(heights[1], heights[0] - 0.005)  # it fell onto the bath
+        for v in liquid:
+            self.assertLess(abs(v / liquid[0] - 1), 0.02)
 
 
 if __name__ == "__main__":
