@@ -75,6 +75,16 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
     }
     lo -= Index<D>::Constant(reach);
     hi += Index<D>::Constant(reach + 1);
+    // And every cell that was inside: a region's interior may reach farther from its particles
+    // than the band (a bath bounded by the domain's walls, whose particles sample only its top);
+    // those cells keep their side through the out-of-band vote below.
+    previous.forEachCell([&](const Index<D>& c) {
+      if (previous.value(c) >= 0) return;
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c + Index<D>::Ones());
+    });
+    lo = lo.cwiseMax(Index<D>::Zero());
+    hi = hi.cwiseMin(grid.resolution());
   }
   phi = RegionalLevelSet<D>(grid, lo, hi, band);
   const std::size_t count = phi.storedCells();

@@ -271,6 +271,25 @@ TEST(TestMlsSurface, FarBandCellsKeepTheirSideWhereTheInterfaceCannotHaveMoved) 
   EXPECT_EQ(wrongSides(&travel), 0);
 }
 
+// A bath filling the bottom of the domain below y = 0.6 (the walls bound it; its particles
+// sample only its top): cells deeper than the band keep their inside side, the whole bath is
+// kept (before, the box stopped a band below the surface and the bath lost everything deeper).
+TEST(TestMlsSurface, ABathKeepsItsInteriorBeyondTheBand) {
+  const Grid<2> grid = unitGrid<2>(48);
+  const double dx = grid.dx(), level = 0.6;
+  const float band = static_cast<float>(4.5 * dx);
+  RegionalLevelSet<2> bath(grid, Index<2>::Zero(), grid.resolution(), band);
+  bath.forEachCell([&](const Index<2>& c) {
+    bath.set(c, static_cast<float>(std::clamp(grid.cellCenter(c)[1] - level, -4.5 * dx, 4.5 * dx)));
+  });
+  MlslsSettings settings;
+  const ParticleSet<2> set = seedParticles(bath, grid, settings, 1, 0);
+  RegionalLevelSet<2> phi;
+  reconstructLevelSet(set, grid, band, settings, false, bath, phi);
+  EXPECT_EQ(phi.value(Index<2>(24, 0)), -band);  // the bottom row, 28 cells below the top
+  EXPECT_NEAR(enclosedVolume(phi, grid), level, 1e-3);
+}
+
 TEST(TestMlsSurface, ReseedingKeepsEveryInterfaceCellPopulated) {
   const Grid<2> grid = unitGrid<2>(48);
   const double dx = grid.dx(), radius = 10 * dx;
