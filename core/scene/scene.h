@@ -85,7 +85,7 @@ struct VelocitySpec {
 };
 
 struct MethodSpec {
-  TrackerKind tracker = TrackerKind::kLevelSet;
+  TrackerKind tracker = TrackerKind::kMlsls;
   AdvectionKind advection = AdvectionKind::kMacCormack;
   double pressure_tolerance = 1e-6;
   int pressure_max_iterations = 500;

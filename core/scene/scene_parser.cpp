@@ -228,8 +228,8 @@ void parseOutput(JsonObject o, OutputSpec& out) {
 }
 
 void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
-  // "levelset" is the default until the MLSLS tracker lands; then it becomes "mlsls".
-  m.tracker = o.choice("tracker", {"mlsls", "levelset"}, "levelset") == "mlsls"
+  // The paper's tracker is the default (issue #4, docs/validation.md); levelset is the cheap one.
+  m.tracker = o.choice("tracker", {"mlsls", "levelset"}, "mlsls") == "mlsls"
                   ? TrackerKind::kMlsls
                   : TrackerKind::kLevelSet;
   m.advection =

@@ -55,9 +55,9 @@ std::vector<PlannedStage> planStages(const Scene& scene) {
 void requireAvailableStages(const Scene& scene) {
   for (const PlannedStage& s : planStages(scene)) {
     if (s.available) continue;
-    throw SceneError("/method/tracker",
-                     "the mlsls tracker is not in this version yet; use \"levelset\" "
-                     "(--set /method/tracker=levelset)");
+    throw SceneError(
+        "/method/tracker",
+        "the stage \"" + s.name + "\" is not available in this build (needed: " + s.reason + ")");
   }
 }
 

@@ -313,7 +313,8 @@ class BadScenes(CliTestCase):
     def test_block_not_supported_yet(self):
         self.assert_scene_fails(tiny(events=[]), "/events", "not supported yet")
         self.assert_scene_fails(tiny(emitters=[]), "/emitters", "not supported yet")
-        self.assert_scene_fails(tiny(**{"output/grids": {"particles": True}}),
+        self.assert_scene_fails(tiny(**{"output/grids": {"particles": True},
+                                        "method/tracker": "levelset"}),
                                 "/output/grids/particles", "levelset tracker has no particles")
 
 
@@ -475,7 +476,7 @@ class GoodPaths(CliTestCase):
             self.assertGreater(memory["host_peak_bytes"], 1 << 20)  # at least the binary itself
             self.assertGreaterEqual(memory["host_peak_bytes"], memory["host_resident_bytes"])
             self.assertEqual(memory["device_bytes"], 0)  # --backend cpu
-            self.assertEqual(memory["particle_bytes"], 0)  # levelset tracker: no particles
+            self.assertGreater(memory["particle_bytes"], 0)  # the default tracker, mlsls
             # Regional level sets over bounding boxes, plus chi_G and phi_G: 16x16 cells, 4 B each.
             self.assertGreater(memory["interface_bytes"], 2 * 16 * 16 * 4)
         self.assertIsNone(frames[0]["file"])
@@ -483,7 +484,7 @@ class GoodPaths(CliTestCase):
         self.assertTrue(frames[2]["file"].endswith("tinyp.0003.vdb"))
         with open(os.path.join(out, "scene.resolved.json")) as f:
             resolved = json.load(f)
-        self.assertEqual(resolved["method"]["tracker"], "levelset")
+        self.assertEqual(resolved["method"]["tracker"], "mlsls")
         self.assertEqual(resolved["method"]["advection"], "semi_lagrangian")
         self.assertEqual(resolved["time"]["cfl"], 1.0)
         self.assertEqual(resolved["time"]["max_substeps"], 64)
@@ -513,16 +514,17 @@ class GoodPaths(CliTestCase):
                     phases={"water": {"kind": "liquid", "density": 1000, "viscosity": 1e-3},
                             "air": {"kind": "gas", "density": 1.2, "viscosity": 1.8e-5}})
         proc, report = self.run_report(lean, "--frames", "1")
-        self.assertIn("stages: advect_interfaces redistance advect_velocity projection\n",
-                      proc.stdout)
+        self.assertIn("stages: advect_interfaces particle_to_grid grid_to_particle advect_velocity "
+                      "projection\n", proc.stdout)
         self.assertEqual(set(report["frames"][0]["stages"]),
-                         {"advect_interfaces", "redistance", "advect_velocity", "projection"})
+                         {"advect_interfaces", "particle_to_grid", "grid_to_particle",
+                          "advect_velocity", "projection"})
         self.assertFalse([k for k in report["frames"][0]["diagnostics"]
                           if k.startswith("viscosity.")])
         proc, report = self.run_report(full, "--frames", "1")
         self.assertEqual(set(report["frames"][0]["stages"]),
-                         {"advect_interfaces", "redistance", "interface_curvature",
-                          "advect_velocity", "viscosity", "projection"})
+                         {"advect_interfaces", "particle_to_grid", "grid_to_particle",
+                          "interface_curvature", "advect_velocity", "viscosity", "projection"})
         self.assertIn("viscosity.iterations", report["frames"][0]["diagnostics"])
 
     def test_prescribed_velocity_runs_only_the_tracker(self):
@@ -534,11 +536,12 @@ class GoodPaths(CliTestCase):
         for solve in ("advect_velocity", "projection", "interface_curvature"):
             self.assertNotIn(solve, proc.stdout)
         proc, report = self.run_report(scene)
-        self.assertIn("stages: prescribed_velocity advect_interfaces redistance\n", proc.stdout)
+        self.assertIn("stages: prescribed_velocity advect_interfaces particle_to_grid "
+                      "grid_to_particle\n", proc.stdout)
         x0 = TINY["regions"][0]["shape"]["center"][0]
         for row in report["frames"]:
-            self.assertEqual(set(row["stages"]),
-                             {"prescribed_velocity", "advect_interfaces", "redistance"})
+            self.assertEqual(set(row["stages"]), {"prescribed_velocity", "advect_interfaces",
+                                                  "particle_to_grid", "grid_to_particle"})
             self.assertEqual(row["dt_limit"], "cfl")
             self.assertEqual(row["substeps"], 2)  # dt <= dx / 2 = 1/32 s < 1/24 s
             bub = next(r for r in row["regions"] if r["name"] == "bub")

@@ -6,8 +6,9 @@
   films hold). It failed with the levelset tracker (CFL, frame 19) and tripled its bubbles with
   mlsls while it used water and 24 cm air bubbles at 64², a breakup no tracker here resolves
   (docs/validation.md, foam example).
-- configs/examples/droplet_3d.json, first 4 frames: the droplet falls onto the bath and the run
-  goes through the impact (frame 3), which the per-substep max_substeps prediction used to fail.
+- configs/examples/droplet_3d.json (levelset: a drop meeting its bath would coalesce, which
+  mlsls does not model), first 4 frames: the droplet falls onto the bath and the run goes through
+  the impact (frame 3), which the per-substep max_substeps prediction used to fail.
 
 Usage: /usr/bin/python3 tests/examples/test_examples.py <path-to-bubblesim>
 """

@@ -151,7 +151,8 @@ BAD_DOCUMENTS = [
     ("density_0", edit(base_2d, ("/phases/air/density", 0)), "/phases/air/density: must be > 0"),
     ("non_portable_name", edit(base_2d, ("/regions/0/name", "my bubble")), "/regions/0/name"),
     ("no_phases", edit(base_2d, ("/phases", {})), "/phases: define at least one phase"),
-    ("particles_without_mlsls", edit(base_2d, ("/output", {"grids": {"particles": True}})),
+    ("particles_with_levelset", edit(base_2d, ("/output", {"grids": {"particles": True}}),
+                                     ("/method", {"tracker": "levelset"})),
      "/output/grids/particles: the levelset tracker has no particles"),
     ("interfacial_flow", edit(base_2d, ("/interfacial_flow", {})), "/interfacial_flow: not supported yet"),
     ("emitters", edit(base_2d, ("/emitters", [])), "/emitters: not supported yet"),
@@ -195,6 +196,7 @@ GOOD_DOCUMENTS = [
                                                         "velocity": True, "particles": False}}))),
     ("particles_with_mlsls", edit(base_2d, ("/output", {"grids": {"particles": True}}),
                                   ("/method", {"tracker": "mlsls"}))),
+    ("particles_with_the_default_tracker", edit(base_2d, ("/output", {"grids": {"particles": True}}))),
     ("no_regions", edit(base_2d, ("/regions",))),
     ("union_of_one_and_box", edit(base_2d, ("/regions/0/shape", {
         "type": "union", "shapes": [{"type": "box", "min": [0.2, 0.2], "max": [0.4, 0.6]}]}))),

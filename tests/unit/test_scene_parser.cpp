@@ -39,12 +39,12 @@ TEST(TestSceneParser, ResolvesDefaults) {
   EXPECT_EQ(s.domain.resolution[1], 32);
   EXPECT_DOUBLE_EQ(s.domain.dx, 1.0 / 32);
   EXPECT_EQ(s.time.fps, 24.0);
-  EXPECT_EQ(s.method.tracker, TrackerKind::kLevelSet);
+  EXPECT_EQ(s.method.tracker, TrackerKind::kMlsls);
   EXPECT_EQ(s.method.advection, AdvectionKind::kMacCormack);
   EXPECT_EQ(s.boundary[0][0], BoundaryKind::kWallNoSlip);
   EXPECT_DOUBLE_EQ(s.gravity[1], -9.81);
   // The resolved document holds every default and the expanded resolution.
-  EXPECT_EQ(s.resolved.at("/method/tracker"_json_pointer), "levelset");
+  EXPECT_EQ(s.resolved.at("/method/tracker"_json_pointer), "mlsls");
   EXPECT_EQ(s.resolved.at("/domain/resolution"_json_pointer), json({32, 32}));
   EXPECT_EQ(s.resolved.at("/output/grids/surface"_json_pointer), true);
   EXPECT_EQ(s.resolved.at("/boundary/y+"_json_pointer), "wall_no_slip");

@@ -80,11 +80,13 @@ TEST(TestStagePlan, PrescribedVelocityReplacesTheSolve) {
   doc["phases"]["water"]["viscosity"] = 1e-3;
   // Gravity, surface tension and viscosity do not matter: nothing is solved, only tracked.
   EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
-            (std::vector<std::string>{"prescribed_velocity", "advect_interfaces", "redistance"}));
+            (std::vector<std::string>{"prescribed_velocity", "advect_interfaces",
+                                      "particle_to_grid", "grid_to_particle"}));
   doc["gravity"] = {0, 0};
   doc["surface_tension"] = 0;
   EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
-            (std::vector<std::string>{"prescribed_velocity", "advect_interfaces", "redistance"}));
+            (std::vector<std::string>{"prescribed_velocity", "advect_interfaces",
+                                      "particle_to_grid", "grid_to_particle"}));
   doc["regions"] = nlohmann::json::array();  // nothing to track
   EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
             (std::vector<std::string>{"prescribed_velocity"}));
@@ -95,8 +97,9 @@ TEST(TestStagePlan, InitialVelocityIsMotion) {
   doc["gravity"] = {0, 0};
   doc["velocity"] = {{"initial", {{"x", "y"}}}};
   const auto plan = planStages(parseScene(doc, "t"));
-  EXPECT_EQ(names(plan), (std::vector<std::string>{"advect_interfaces", "redistance",
-                                                   "advect_velocity", "projection"}));
+  EXPECT_EQ(names(plan),
+            (std::vector<std::string>{"advect_interfaces", "particle_to_grid", "grid_to_particle",
+                                      "advect_velocity", "projection"}));
   EXPECT_EQ(plan.back().reason, "/velocity/initial");
 }
 
