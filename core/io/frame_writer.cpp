@@ -85,8 +85,8 @@ class GridCount {
   }
 
   // The particle file: n_seed points in each cell the interface of a region crosses
-  // (|φ_i| < Δx/2; an upper bound, removal thins them to about half), position, normal and region
-  // id each, in one point grid.
+  // (|φ_i| < Δx/2; an estimate: removal thins them, seeding draws within Δx), position, normal
+  // and region id each, in one point grid (leaves shared by two regions count twice).
   void addParticles(const InterfaceState<D>& interfaces, int particles_per_cell, double dx,
                     FrameSizeEstimate& total) {
     const float near = static_cast<float>(0.5 * dx);
@@ -135,10 +135,10 @@ class GridCount {
   std::array<int, 3> leaf_res_{1, 1, 1};
 };
 
-// Writes `grids` to a hidden temporary file, reads every grid back (io::File::write does not
-// check the stream) and only then renames it to `path`; on failure nothing is left behind.
-void writeVerified(const std::string& path, const openvdb::GridPtrVec& grids,
-                   const openvdb::MetaMap& meta) {
+// Writes `grids` to the hidden temporary file of `path` and reads every grid back (io::File::write
+// does not check the stream); returns the temporary's name. On failure it removes it and throws.
+std::string writeVerifiedTemporary(const std::string& path, const openvdb::GridPtrVec& grids,
+                                   const openvdb::MetaMap& meta) {
   const std::string temporary = temporaryPathFor(path);
   try {
     openvdb::io::File file(temporary);
@@ -157,7 +157,7 @@ void writeVerified(const std::string& path, const openvdb::GridPtrVec& grids,
     std::remove(temporary.c_str());
     throw IoError(path + ": writing the frame failed: " + e.what());
   }
-  commitTemporary(temporary, path);
+  return temporary;
 }
 
 }  // namespace
@@ -244,12 +244,32 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   meta.insertMeta("bubblesim_version", openvdb::StringMetadata(bubblesimVersion()));
 
   // The particles go to a file of their own: pyopenvdb's readAll (and some importers) refuse a
-  // file holding a point grid. Written first, so that a frame file implies its particle file.
-  if (spec_.particles)
-    writeVerified(particlesPathFor(info.frame),
-                  {particlePointGrid<D>(particles, interfaces.table, impl_->transform)}, meta);
+  // file holding a point grid. Both files are written and verified before either is renamed
+  // into place, the particle file first: a frame file implies its particle file, and a frame
+  // that fails to write leaves neither (only a failed rename of the frame file, after the
+  // particle file's, leaves the particle file).
   const std::string path = pathFor(info.frame);
-  writeVerified(path, grids, meta);
+  std::string particle_temporary;
+  if (spec_.particles)
+    particle_temporary = writeVerifiedTemporary(
+        particlesPathFor(info.frame),
+        {particlePointGrid<D>(particles, interfaces.table, impl_->transform)}, meta);
+  std::string temporary;
+  try {
+    temporary = writeVerifiedTemporary(path, grids, meta);
+  } catch (...) {
+    if (!particle_temporary.empty()) std::remove(particle_temporary.c_str());
+    throw;
+  }
+  if (!particle_temporary.empty()) {
+    try {
+      commitTemporary(particle_temporary, particlesPathFor(info.frame));
+    } catch (...) {
+      std::remove(temporary.c_str());
+      throw;
+    }
+  }
+  commitTemporary(temporary, path);
   return path;
 }
 

@@ -53,7 +53,7 @@ class FrameWriter {
 // the grids it stores (|φ| < 3·dx; `vel` over every cell, as a flow can move all of it) and their
 // 8³ leaf nodes; values are counted uncompressed, so Blosc usually makes the file smaller. With
 // spec.particles the particle file is included: `particles_per_cell` (n_seed) points in every
-// cell a region's interface crosses (an upper bound).
+// cell a region's interface crosses (an estimate: the foam example's frame 1 writes 1.3x less).
 struct FrameSizeEstimate {
   int grids = 0;
   std::size_t voxels = 0;  // active voxels, all level-set and velocity grids

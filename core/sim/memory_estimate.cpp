@@ -39,6 +39,22 @@ double estimate(const Scene& scene) {
     double n = 1.0;
     for (int a = 0; a < D; ++a) n *= std::max(0, hi[a] - lo[a]);
     bytes += n * 4;
+    // MLSLS particles (mlsls tracker): n_seed per boundary cell, bounded by the surface of the
+    // shape's box (the region's box less its band; a sphere has half of it), once for the
+    // region and once for the region across (the ambient samples every boundary too). The
+    // default scene: 49k estimated, 19-23k in the run. Per particle its position and normal, the
+    // substep's scratch (fitted normals, neighbour bins, densities, flags) and one MLS fit with its
+    // neighbours' hull (about 200 B in 2D, 500 B in 3D: frame, coefficients, ~10-20 hull points);
+    // per box cell particle-to-grid's status, closest particle and flood-fill marks.
+    if (scene.method.tracker == TrackerKind::kMlsls) {
+      const int margin = 2 * static_cast<int>(std::ceil(band / grid.dx()));
+      double shape = 1.0;
+      for (int a = 0; a < D; ++a) shape *= std::max(1, hi[a] - lo[a] - margin);
+      double surface = 0.0;
+      for (int a = 0; a < D; ++a) surface += 2.0 * shape / std::max(1, hi[a] - lo[a] - margin);
+      const double particles = 2.0 * surface * scene.method.particles_per_cell;
+      bytes += particles * (3.0 * D * 8 + 16 + (D == 2 ? 200 : 500)) + n * 6;
+    }
   }
   return bytes;
 }

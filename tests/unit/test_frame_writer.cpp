@@ -205,6 +205,26 @@ TEST(TestFrameWriter, ParticlesGoToTheirOwnFileAsAPointGrid) {
   EXPECT_GT(with.bytes, without.bytes + 28.0 * static_cast<double>(with.points));
 }
 
+TEST(TestFrameWriter, AFailedFrameLeavesNoParticleFile) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["output"] = {{"grids", {{"particles", true}}}};  // the default tracker, mlsls
+  const Scene scene = parseScene(doc, "t");
+  const Grid<2> grid = sceneGrid<2>(scene);
+  const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
+  std::vector<ParticleSet<2>> particles(2);
+  particles[1].add(Vec<2>(0.5, 0.7), Vec<2>(0.0, 1.0));
+  const std::string folder = freshFolder("writer_fails");
+  const FrameWriter<2> writer(folder, scene.output, grid);
+  // A folder where the frame file's temporary goes: its write fails after the particle file's.
+  const std::string blocker = temporaryPathFor(writer.pathFor(2));
+  ensureWritableFolder(blocker);
+  writeFileAtomically(blocker + "/keep", "x");  // not empty: the writer's clean-up cannot rmdir it
+  EXPECT_THROW(writer.write(st, MacField<2>(grid), particles, FrameInfo{2, 0.1, "t", scene.hash}),
+               IoError);
+  std::vector<std::string> files = listFolder(folder);
+  EXPECT_EQ(files, std::vector<std::string>{blocker.substr(blocker.find_last_of('/') + 1)});
+}
+
 TEST(TestAtomicFile, FolderBelowAFileIsAnOutputError) {
   const std::string folder = freshFolder("atomic");
   writeFileAtomically(folder + "/plain", "x");
