@@ -20,10 +20,38 @@ import sys
 import tempfile
 import unittest
 
+try:
+    import numpy as np
+    import pyopenvdb as vdb
+except ImportError:  # reported by the test that needs them
+    vdb = None
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXAMPLES = os.path.join(ROOT, "configs", "examples")
 FRAMES = 8
 BINARY = None
+
+
+def pieces(grid, shape):
+    """Connected pieces (4-neighbour) of {phi < 0} in a 2D region grid of `shape` cells."""
+    phi = np.full((shape[0], shape[1], 1), grid.background, dtype=np.float32)
+    grid.copyToArray(phi, ijk=(0, 0, 0))
+    inside = phi[:, :, 0] < 0
+    seen = np.zeros_like(inside)
+    count = 0
+    for start in zip(*np.nonzero(inside)):
+        if seen[start]:
+            continue
+        count += 1
+        stack = [start]
+        seen[start] = True
+        while stack:
+            i, j = stack.pop()
+            for n in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+                if 0 <= n[0] < shape[0] and 0 <= n[1] < shape[1] and inside[n] and not seen[n]:
+                    seen[n] = True
+                    stack.append(n)
+    return count
 
 
 def run(scene, frames, out, *settings):
@@ -46,6 +74,9 @@ class FoamExample(unittest.TestCase):
                 settings.append("/output/grids/particles=false")
             report = run("foam_2d.json", FRAMES, out, *settings)
             written = sorted(n for n in os.listdir(out) if n.endswith(".vdb"))
+            self.assertIsNotNone(vdb, "/usr/bin/python3 needs numpy and pyopenvdb for this test")
+            grids, _ = vdb.readAll(os.path.join(out, f"foam.{FRAMES:04d}.vdb"))
+            split = {g.name: pieces(g, (64, 64)) for g in grids if g.name.startswith("bubble_")}
         self.assertEqual(report["status"], "complete")
         self.assertEqual(len(report["frames"]), FRAMES)
         first = {r["name"]: r for r in report["frames"][0]["regions"] if r["id"] > 0}
@@ -59,19 +90,22 @@ class FoamExample(unittest.TestCase):
         print(f"{tracker}: volume drift over {FRAMES} frames "
               + " ".join(f"{n[-2:]} {d:+.2%}" for n, d in drift.items())
               + "; rise " + " ".join(f"{r:.3f}" for r in rise.values())
-              + "; centroid gaps / 2R " + " ".join(f"{g:+.3f}" for g in gaps))
+              + "; centroid gaps / 2R " + " ".join(f"{g:+.3f}" for g in gaps)
+              + "; pieces " + " ".join(str(p) for p in split.values()))
+        self.assertEqual(split, {n: 1 for n in first})  # no bubble broke up
         for n, d in drift.items():
             self.assertLess(abs(d), volume_bound, n)
         for n, r in rise.items():
             self.assertGreater(r, 0.01, n)  # buoyancy lifts every bubble
         for g in gaps:
-            self.assertLess(g, 0.1)  # neighbours stay in contact
+            self.assertLess(abs(g), 0.3)  # neighbours stay in contact, none is pushed into another
         expected = ["foam.0008.vdb"] + (["foam_particles.0008.vdb"] if tracker == "mlsls" else [])
         self.assertEqual(written, expected)
 
     def test_mlsls(self):
         # Measured when written (CPU machine, 2 threads): drift within 0.07%, rise 0.020-0.025,
-        # centroid gaps -0.18 to +0.04 of 2R.
+        # centroid gaps -0.18 to +0.04 of 2R, every bubble one piece (the old example, water and
+        # 0.24 m bubbles, had 33-59 pieces per bubble at frame 8 with mlsls, 3-4 with levelset).
         self.check("mlsls", 0.005)
 
     def test_levelset(self):
