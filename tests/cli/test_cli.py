@@ -451,6 +451,21 @@ class GoodPaths(CliTestCase):
             self.assertEqual(proc.returncode, OK, proc.stderr)
             self.assertIn("regions", proc.stdout)
 
+    def test_validate_notes_liquid_regions_that_would_coalesce(self):
+        """A drop above a bath of the same liquid: validate says that their meeting is not
+        modelled (docs/validation.md, the examples); one liquid region says nothing."""
+        scene = tiny(ambient={"name": "room", "phase": "air"}, regions=[
+            {"name": "drop", "phase": "water",
+             "shape": {"type": "circle", "center": [0.5, 0.7], "radius": 0.1}},
+            {"name": "bath", "phase": "water",
+             "shape": {"type": "halfspace", "point": [0, 0.3], "normal": [0, 1]}}])
+        proc = bubblesim("validate", self.write("drop.json", scene))
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertIn('NOTE: liquid "water" fills 2 regions (drop, bath): where they meet they '
+                      "would coalesce, which is not modelled (with mlsls", proc.stdout)
+        proc = bubblesim("validate", self.write("tiny.json", TINY))
+        self.assertNotIn("NOTE", proc.stdout)
+
     def test_run_tiny_scene_frames_2_3(self):
         scene = self.write("tiny.json", TINY)
         out = os.path.join(self.tmp, "out")
