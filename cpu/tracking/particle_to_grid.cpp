@@ -83,8 +83,6 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
       lo = lo.cwiseMin(c);
       hi = hi.cwiseMax(c + Index<D>::Ones());
     });
-    lo = lo.cwiseMax(Index<D>::Zero());
-    hi = hi.cwiseMin(grid.resolution());
   }
   phi = RegionalLevelSet<D>(grid, lo, hi, band);
   const std::size_t count = phi.storedCells();
