@@ -38,6 +38,8 @@ NeighbourGrid<D>::NeighbourGrid(const Grid<D>& grid, const std::vector<Vec<D>>& 
   order_.resize(positions.size());
   for (std::size_t p = 0; p < positions.size(); ++p)
     order_[fill[bin_of[p]]++] = static_cast<std::uint32_t>(p);
+  sorted_.resize(positions.size());
+  for (std::size_t s = 0; s < order_.size(); ++s) sorted_[s] = positions[order_[s]];
 }
 
 template <int D>

@@ -1,6 +1,7 @@
 // \brief Radius queries over one particle set: particles binned by the simulation grid's cells
 // (counting sort over the box of cells the particles occupy), so a query within r visits the
-// (2⌈r/dx⌉+1)^D bins around the point. Memory follows the particles' bounding box.
+// bins the sphere of radius r around the point touches. Memory follows the particles' bounding
+// box, plus one sorted copy of the positions.
 #pragma once
 
 #include <algorithm>
@@ -19,28 +20,45 @@ class NeighbourGrid {
   NeighbourGrid() = default;
   NeighbourGrid(const Grid<D>& grid, const std::vector<Vec<D>>& positions);
 
-  // Calls f(index, squared distance) for every particle within radius r of x (unordered).
+  // Calls f(index, squared distance) for every particle within radius r of x, bin by bin in
+  // linear order and in sorting order within a bin. Rows of bins along x are scanned as one
+  // contiguous run of the sorted positions, clipped to the sphere's chord through the row.
   template <typename F>
   void forEachWithin(const Vec<D>& x, double r, F&& f) const {
     if (positions_ == nullptr || positions_->empty()) return;
-    const int reach = static_cast<int>(std::ceil(r / dx_));
-    const Index<D> centre = binOf(x);
+    const Vec<D> local = (x - origin_) / dx_;  // x in bin units
+    const double reach = r / dx_;
     Index<D> lo, hi;
     for (int a = 0; a < D; ++a) {
-      lo[a] = std::max(0, centre[a] - reach);
-      hi[a] = std::min(extent_[a] - 1, centre[a] + reach);
+      lo[a] = std::max(0, static_cast<int>(std::floor(local[a] - reach - 1e-9)));
+      hi[a] = std::min(extent_[a] - 1, static_cast<int>(std::floor(local[a] + reach + 1e-9)));
       if (lo[a] > hi[a]) return;
     }
-    const double r2 = r * r;
-    Index<D> b = lo;
+    // Bins are chosen with a slack of 1e-9 bins, so that rounding in the bin coordinates never
+    // drops a particle the exact test below keeps.
+    const double r2 = r * r, reach2 = (reach + 1e-9) * (reach + 1e-9);
+    Index<D> b = lo;  // b[0] unused: the row's x range comes from its chord
     while (true) {
-      const std::size_t bin = linear(b);
-      for (std::uint32_t s = start_[bin]; s < start_[bin + 1]; ++s) {
-        const std::uint32_t p = order_[s];
-        const double d2 = ((*positions_)[p] - x).squaredNorm();
-        if (d2 <= r2) f(p, d2);
+      // Squared distance (bin units) from x to the row's slab in the outer axes.
+      double outer2 = 0.0;
+      for (int a = 1; a < D; ++a) {
+        const double gap = std::max({0.0, b[a] - local[a], local[a] - (b[a] + 1)});
+        outer2 += gap * gap;
       }
-      int a = 0;
+      if (outer2 <= reach2) {
+        const double chord = std::sqrt(reach2 - outer2);
+        Index<D> first = b, last = b;
+        first[0] = std::max(lo[0], static_cast<int>(std::floor(local[0] - chord)));
+        last[0] = std::min(hi[0], static_cast<int>(std::floor(local[0] + chord)));
+        if (first[0] <= last[0]) {
+          const std::uint32_t end = start_[linear(last) + 1];
+          for (std::uint32_t s = start_[linear(first)]; s < end; ++s) {
+            const double d2 = (sorted_[s] - x).squaredNorm();
+            if (d2 <= r2) f(order_[s], d2);
+          }
+        }
+      }
+      int a = 1;
       for (; a < D; ++a) {
         if (++b[a] <= hi[a]) break;
         b[a] = lo[a];
@@ -74,6 +92,7 @@ class NeighbourGrid {
   Index<D> extent_ = Index<D>::Zero();
   std::vector<std::uint32_t> start_;  // bin -> first slot in order_; size bins + 1
   std::vector<std::uint32_t> order_;  // particle indices sorted by bin
+  std::vector<Vec<D>> sorted_;        // positions in order_'s order (contiguous per bin)
 };
 
 }  // namespace bubblesim
