@@ -1,7 +1,10 @@
 // bench_mlsls: throughput of the MLSLS tracker's particle stages (issue #4 benchmark):
 // particle-to-grid (appendix B: closest particle, MLS fit, Newton projection), grid-to-particle
-// (projection, reseeding, removal) and particle advection (SSP-RK3 + normal update), in
-// particles per second per thread, for a 3D sphere sampled at n_seed = 16 per interface cell.
+// (normals from the fits, reseeding, removal), the MLS interface curvature (a circle-consistent
+// fit per particle of both regions, averaged at each interface face) and particle advection
+// (SSP-RK3 + normal update), in particles per second per thread, for a 3D sphere sampled at
+// n_seed = 16 per interface cell (the curvature fits the particles of both regions, the
+// ambient's and the sphere's, as a bubble's run does, and its rate counts both).
 // The grid is sized so the sphere holds the requested particle count; the velocity is a rigid
 // rotation (0.5 cell per substep at the sphere's rim).
 //
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "core/grid/mac_field.h"
+#include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/mlsls_tracker.h"
 
 namespace {
@@ -107,6 +111,9 @@ int main(int argc, char** argv) {
     settings.particles_per_cell = 16;
     settings.removal_radius = 0.125;
     const ParticleSet<3> seeded = cpu::seedParticles(exact, grid, settings, 1, 0);
+    // The two regions of a bubble's run for the curvature: the ambient (0) outside, the sphere (1).
+    RegionalLevelSet<3> outside(grid, Index<3>::Zero(), grid.resolution(), band);
+    exact.forEachCell([&](const Index<3>& c) { outside.set(c, -exact.value(c)); });
     // Rigid rotation about z, 0.5 cells per substep at the rim.
     SimState<3> state;
     state.grid = grid;
@@ -130,20 +137,34 @@ int main(int argc, char** argv) {
         ParticleSet<3> set = seeded;
         cpu::correctParticles(phi, grid, settings, 1, 1, set);
       });
+      state.interfaces.band = band;
+      state.interfaces.phi = {outside, exact};
+      state.interfaces.chi = Field<std::int32_t, 3>(grid);
+      state.interfaces.phi_global = Field<float, 3>(grid);
+      cpu::projectOverlapsAndRebuild(state.interfaces);
+      state.particles = {cpu::seedParticles(outside, grid, settings, 0, 0), seeded};
+      const double both = static_cast<double>(state.particles[0].size() + seeded.size());
+      cpu::MlsCurvature<3> curvature(settings);
+      const double kappa = medianSeconds(options.repeat, [&] { curvature.run(state, dt); });
       cpu::ParticleAdvection<3> advection(settings);
       const double adv = medianSeconds(options.repeat, [&] {
         state.particles.assign(1, seeded);
         advection.run(state, dt);
       });
       const double count = static_cast<double>(seeded.size());
-      for (const auto& [stage, seconds] :
-           {std::pair{"particle_to_grid", p2g}, std::pair{"grid_to_particle", g2p},
-            std::pair{"advect_interfaces", adv}}) {
-        csv << seeded.size() << "," << n << "^3," << threads << "," << stage << "," << seconds
-            << "," << count / seconds / threads << "\n";
+      struct Row {
+        const char* stage;
+        double seconds, processed;
+      };
+      for (const Row& row : {Row{"particle_to_grid", p2g, count}, Row{"grid_to_particle", g2p, count},
+                             Row{"interface_curvature", kappa, both},
+                             Row{"advect_interfaces", adv, count}}) {
+        const double rate = row.processed / row.seconds / threads;
+        csv << seeded.size() << "," << n << "^3," << threads << "," << row.stage << ","
+            << row.seconds << "," << rate << "\n";
         std::printf(
-            "%9zu particles  %4d^3  %2d threads  %-18s %8.3f s  %10.0f particles/s/thread\n",
-            seeded.size(), n, threads, stage, seconds, count / seconds / threads);
+            "%9zu particles  %4d^3  %2d threads  %-19s %8.3f s  %10.0f particles/s/thread\n",
+            seeded.size(), n, threads, row.stage, row.seconds, rate);
         std::fflush(stdout);
       }
     }

@@ -44,7 +44,8 @@ void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins
     const std::int64_t p = bins.closest(seeds.position[k], settings.mls_radius * dx);
     if (p >= 0) {
       const MlsFit<D> fit =
-          fitMls(old, bins, static_cast<std::size_t>(p), settings.mls_radius * dx, dx);
+          fitMls(old, bins, static_cast<std::size_t>(p), settings.mls_radius * dx, dx,
+                 MlsModel::kQuadratic, MlsExtent::kPoints);
       const MlsProjection<D> proj = projectOntoMls(fit, seeds.position[k]);
       seeds.position[k] = proj.point;
       seeds.normal[k] = proj.normal;
@@ -74,7 +75,8 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const std::size_t q = static_cast<std::size_t>(p);
-      const MlsFit<D> fit = fitMls(particles, own, q, settings.mls_radius * dx, dx);
+      const MlsFit<D> fit = fitMls(particles, own, q, settings.mls_radius * dx, dx,
+                                      MlsModel::kQuadratic, MlsExtent::kPoints);
       normals[q] = projectOntoMls(fit, particles.position[q]).normal;
     }
     particles.normal = std::move(normals);

@@ -97,7 +97,8 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
 #pragma omp parallel for schedule(dynamic, 64)
     for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(set.size()); ++p) {
       const std::size_t q = static_cast<std::size_t>(p);
-      const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsModel::kCircleConsistent);
+      const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsModel::kCircleConsistent,
+                                       MlsExtent::kPoints);
       own[region][q] = projectOntoMls(fit, set.position[q]).curvature;
     }
   }

@@ -1,8 +1,9 @@
 // \brief The MLS surface of MLSLS appendix A: at a particle p, a local frame R = [e_1.., n_p]
 // and a height function h(ξ⊤) = β·b(ξ⊤) with the quadratic basis b = [1, ξ1, ξ1²] (2D) or
-// [1, ξ1, ξ2, ξ1², ξ1ξ2, ξ2²] (3D), fitted by weighted least squares (double precision,
-// column-pivoted QR) over the neighbours within r_MLS whose normals face the same way
-// (n_q·n_p > 0, appendix B "Local MLS Surface Fitting"). Projection of a point onto the fit by
+// [1, ξ1, ξ2, ξ1², ξ1ξ2, ξ2²] (3D), fitted by weighted least squares over the neighbours within
+// r_MLS whose normals face the same way (n_q·n_p > 0, appendix B "Local MLS Surface Fitting"):
+// double precision, the normal equations accumulated in one pass and solved by pivoted LDLᵀ
+// with a rank test. Projection of a point onto the fit by
 // Newton's method on |ξ⊤ − s|² + (ξ⊥ − h(s))² (appendix A.2) with the projected-point
 // adjustment of appendix B (eq. 3); curvature and normal from the fit.
 #pragma once
@@ -28,7 +29,9 @@ struct MlsFit {
   double circle = 0.0;  // e of the circle-consistent model h = P + e·h² (scaled), 0: plain P
   int degree = -1;      // 2 quadratic, 1 linear, 0 plane; -1 none
   int neighbours = 0;   // particles the fit used
-  std::vector<Tangent> hull;  // convex hull of the neighbours' ξ⊤/scale
+  // The neighbours' ξ⊤/scale that bound the projection's tangential clamp: their convex hull
+  // or all of them (MlsExtent); the clamp is the same either way.
+  std::vector<Tangent> extent;
 
   bool valid() const { return degree >= 0; }
 };
@@ -56,12 +59,19 @@ enum class MlsModel {
   kCircleConsistent,
 };
 
+// How a fit keeps its neighbours' tangential extent for the projection's clamp (appendix B,
+// eq. 3): as their convex hull, worth its cost where one fit projects many points
+// (particle-to-grid's band cells), or as the points themselves where it projects one (a
+// particle's own normal and curvature, a reseeded particle).
+enum class MlsExtent { kHull, kPoints };
+
 // Fits the MLS surface at particle p of `set` over the neighbours within `radius` (r_MLS).
 // Falls back to a linear fit, then to the tangent plane of n_p, when the neighbours cannot
 // determine a quadratic (too few, or rank-deficient).
 template <int D>
 MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, std::size_t p,
-                 double radius, double dx, MlsModel model = MlsModel::kQuadratic);
+                 double radius, double dx, MlsModel model = MlsModel::kQuadratic,
+                 MlsExtent extent = MlsExtent::kHull);
 
 // Closest point of the fit to x (Newton, ≤ 20 iterations, with the tangential clamp).
 template <int D>

@@ -50,22 +50,44 @@ ParticleSet<D> particlesOnSphere(const Vec<D>& centre, double radius, int count,
   return set;
 }
 
+// `count` particles on a circle or sphere around the centre of a 32^D grid, with their bins
+// (built in place: the bins keep a pointer to the positions).
+template <int D>
+struct SampledSphere {
+  SampledSphere(double dx, double radius, int count, std::mt19937& rng)
+      : grid(Vec<D>::Zero(), dx, Index<D>::Constant(32)),
+        centre(Vec<D>::Constant(0.5)),
+        set(particlesOnSphere<D>(centre, radius, count, rng)),
+        bins(grid, set.position) {}
+  SampledSphere(const SampledSphere&) = delete;
+
+  Grid<D> grid;
+  Vec<D> centre;
+  ParticleSet<D> set;
+  NeighbourGrid<D> bins;
+};
+
 // The circle-consistent model reproduces a circle and a sphere (curvature and position), where
-// the appendix's quadratic is biased by its fit of the t⁴ term (about +0.11 (r_MLS/R)²).
+// the appendix's quadratic is biased by its fit of the t⁴ term (about +0.11 (r_MLS/R)²); its e
+// is the fixed point e = m(β) of its definition (half the mean second derivative of P), solved
+// in closed form, also at R = 2.5Δx (r_MLS/R = 0.8).
 TEST(TestMlsSurface, CircleConsistentFitReproducesCirclesAndSpheres) {
   std::mt19937 rng(11);
-  const double dx = 1.0 / 32, radius = 6 * dx;
-  auto check = [&](auto dimension) {
+  const double dx = 1.0 / 32;
+  auto check = [&](auto dimension, double radius) {
     constexpr int D = decltype(dimension)::value;
-    const Grid<D> grid(Vec<D>::Zero(), dx, Index<D>::Constant(32));
-    const Vec<D> centre = Vec<D>::Constant(0.5);
-    const ParticleSet<D> set = particlesOnSphere<D>(centre, radius, D == 2 ? 400 : 6000, rng);
-    const NeighbourGrid<D> bins(grid, set.position);
+    const SampledSphere<D> sphere(dx, radius, D == 2 ? 400 : 6000, rng);
+    const ParticleSet<D>& set = sphere.set;
+    const NeighbourGrid<D>& bins = sphere.bins;
+    const Vec<D>& centre = sphere.centre;
     const double exact = (D - 1) / radius;
     for (std::size_t p = 0; p < 20; ++p) {
       const Vec<D> x = set.position[p] + 0.3 * dx * set.normal[p];
-      const MlsProjection<D> circle =
-          projectOntoMls(fitMls(set, bins, p, 2 * dx, dx, MlsModel::kCircleConsistent), x);
+      const MlsFit<D> fit = fitMls(set, bins, p, 2 * dx, dx, MlsModel::kCircleConsistent);
+      ASSERT_EQ(fit.degree, 2);
+      const double m = D == 2 ? fit.beta[2] : 0.5 * (fit.beta[3] + fit.beta[5]);
+      EXPECT_NEAR(fit.circle, m, 1e-12 * std::abs(m)) << "D " << D << " particle " << p;
+      const MlsProjection<D> circle = projectOntoMls(fit, x);
       const MlsProjection<D> quadratic = projectOntoMls(fitMls(set, bins, p, 2 * dx, dx), x);
       EXPECT_NEAR(circle.curvature, exact, 1e-6 * exact) << "D " << D << " particle " << p;
       EXPECT_NEAR((circle.point - centre).norm(), radius, 1e-6 * dx);
@@ -74,8 +96,55 @@ TEST(TestMlsSurface, CircleConsistentFitReproducesCirclesAndSpheres) {
       EXPECT_GT(quadratic.curvature - exact, 2e-3 * exact) << "D " << D << " particle " << p;
     }
   };
-  check(std::integral_constant<int, 2>());
-  check(std::integral_constant<int, 3>());
+  for (double radius : {6 * dx, 2.5 * dx}) {
+    check(std::integral_constant<int, 2>(), radius);
+    check(std::integral_constant<int, 3>(), radius);
+  }
+}
+
+// Neighbours that cannot determine a quadratic: on two crossing lines of the tangent plane
+// (ξ1ξ2 = 0 for all) the fit falls back to linear, on one line to the tangent plane.
+TEST(TestMlsSurface, FitFallsBackWhereTheNeighboursCannotDetermineTheBasis) {
+  const double dx = 0.1;
+  const Grid<3> grid(Vec<3>::Constant(-1), dx, Index<3>::Constant(20));
+  auto fitOf = [&](bool cross) {
+    ParticleSet<3> set;
+    set.add(Vec<3>::Zero(), Vec<3>(0, 0, 1));
+    for (int k = -6; k <= 6; ++k) {
+      if (k == 0) continue;
+      const double t = k * 0.25 * dx;
+      set.add(Vec<3>(t, 0, 0.02 * t), Vec<3>(0, 0, 1));
+      if (cross) set.add(Vec<3>(0, t, -0.03 * t), Vec<3>(0, 0, 1));
+    }
+    const NeighbourGrid<3> bins(grid, set.position);
+    return fitMls(set, bins, 0, 2 * dx, dx);
+  };
+  EXPECT_EQ(fitOf(true).degree, 1);
+  EXPECT_EQ(fitOf(false).degree, 0);
+}
+
+// The projection's clamp to the neighbours' extent (appendix B, eq. 3) is the same whether the
+// fit keeps their convex hull or all of them.
+TEST(TestMlsSurface, ClampIsTheSameWithTheHullOrAllNeighbours) {
+  std::mt19937 rng(17);
+  const double dx = 1.0 / 32;
+  const SampledSphere<3> sphere(dx, 6 * dx, 6000, rng);
+  const ParticleSet<3>& set = sphere.set;
+  const NeighbourGrid<3>& bins = sphere.bins;
+  std::normal_distribution<double> gauss;
+  int clamped = 0;
+  for (std::size_t p = 0; p < 40; ++p) {
+    const MlsFit<3> hull = fitMls(set, bins, p, 2 * dx, dx, MlsModel::kQuadratic, MlsExtent::kHull);
+    const MlsFit<3> all =
+        fitMls(set, bins, p, 2 * dx, dx, MlsModel::kQuadratic, MlsExtent::kPoints);
+    EXPECT_LT(hull.extent.size(), all.extent.size());
+    const Vec<3> x = set.position[p] + 3 * dx * Vec<3>(gauss(rng), gauss(rng), gauss(rng));
+    const MlsProjection<3> a = projectOntoMls(hull, x), b = projectOntoMls(all, x);
+    EXPECT_EQ(a.point, b.point) << p;
+    EXPECT_EQ(a.clamped, b.clamped) << p;
+    clamped += a.clamped ? 1 : 0;
+  }
+  EXPECT_GT(clamped, 5);  // the points reach past the neighbours often enough to tell
 }
 
 // Seeds on the grid's φ lie off the circle by the interpolation error; snapping onto the exact
