@@ -41,6 +41,20 @@ TimeStepLimit Simulation<D>::tightestLimit() const {
   return best;
 }
 
+namespace {
+
+// Whether every value is finite: one parallel pass without early exit (a blow-up is rare, the
+// scan runs after every stage).
+bool allFinite(const float* values, std::size_t count) {
+  bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite)
+  for (std::ptrdiff_t n = 0; n < static_cast<std::ptrdiff_t>(count); ++n)
+    finite = std::isfinite(values[n]) && finite;
+  return finite;
+}
+
+}  // namespace
+
 template <int D>
 void Simulation<D>::checkFinite(const std::string& stage) const {
   auto fail = [&](const char* field) {
@@ -51,11 +65,10 @@ void Simulation<D>::checkFinite(const std::string& stage) const {
     throw NumericalError(msg.str());
   };
   for (int a = 0; a < D; ++a)
-    for (float v : state_.velocity.component(a))
-      if (!std::isfinite(v)) fail("velocity");
+    if (!allFinite(state_.velocity.component(a).data(), state_.velocity.component(a).size()))
+      fail("velocity");
   const Field<float, D>& phi = state_.interfaces.phi_global;
-  for (std::size_t n = 0; n < phi.size(); ++n)
-    if (!std::isfinite(phi[n])) fail("phi_G");
+  if (!allFinite(&phi[0], phi.size())) fail("phi_G");
 }
 
 template <int D>

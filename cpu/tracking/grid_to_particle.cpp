@@ -68,9 +68,11 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   const double dx = grid.dx();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
   // Positions stay where advection put them; normals come from each particle's own MLS fit
-  // (the predicted normal of the advection only builds the fit's frame).
+  // (the predicted normal of the advection only builds the fit's frame). The bins serve the
+  // reseeding too: the positions do not change before it.
+  const NeighbourGrid<D> old_bins(grid, particles.position);
   {
-    const NeighbourGrid<D> own(grid, particles.position);
+    const NeighbourGrid<D>& own = old_bins;
     std::vector<Vec<D>> normals(particles.size());
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
@@ -88,7 +90,6 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   // flags every cell the interface only clips — most of them — and redraws their particles
   // every substep; the disc of radius Δx holds ≥ 1.7 cells' worth of interface.)
   std::vector<Index<D>> sparse;
-  const NeighbourGrid<D> old_bins(grid, particles.position);
   std::vector<Index<D>> candidates;
   phi.forEachCell([&](const Index<D>& c) {
     if (std::abs(phi.value(c)) < 0.5 * dx) candidates.push_back(c);
