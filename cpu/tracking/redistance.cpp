@@ -1,8 +1,12 @@
 // \brief Redistancing a regional level set in its box by the fast sweeping method (Zhao 2005):
 // cells next to a sign change keep the distance to the linearly interpolated crossings; the
-// rest solve the Godunov upwind |∇φ| = 1 in 2^D sweep orderings.
+// rest solve the Godunov upwind |∇φ| = 1 in 2^D sweep orderings, each swept by hyperplanes in
+// parallel.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "cpu/tracking/levelset_tracker.h"
@@ -57,37 +61,72 @@ void redistance(RegionalLevelSet<D>& phi, const Grid<D>& grid) {
     }
   }
 
+  // The Godunov update of an unfixed cell from its axis neighbours (local index n, cell c).
+  auto relax = [&](std::size_t n, const Index<D>& c) {
+    if (fixed[n]) return;
+    double near[D];
+    for (int a = 0; a < D; ++a) {
+      near[a] = std::numeric_limits<double>::infinity();
+      if (c[a] > 0) near[a] = std::min(near[a], dist[n - stride[a]]);
+      if (c[a] < m[a] - 1) near[a] = std::min(near[a], dist[n + stride[a]]);
+    }
+    std::sort(near, near + D);
+    double x = near[0] + dx;
+    double sum = near[0], sum_sq = near[0] * near[0];
+    for (int k = 1; k < D && x > near[k]; ++k) {
+      sum += near[k];
+      sum_sq += near[k] * near[k];
+      const double kk = k + 1.0;
+      const double disc = sum * sum - kk * (sum_sq - dx * dx);
+      x = (sum + std::sqrt(std::max(0.0, disc))) / kk;
+    }
+    dist[n] = std::min(dist[n], x);
+  };
+  auto localIndex = [&](const Index<D>& c) {
+    std::size_t n = 0;
+    for (int a = 0; a < D; ++a) n += static_cast<std::size_t>(c[a]) * stride[a];
+    return n;
+  };
+
   // Sweeps: each of the 2^D orderings, updating the unfixed cells from their upwind neighbours.
+  // A cell reads only its axis neighbours: in the raster order (x fastest) the upwind ones are
+  // already updated and the downwind ones not, exactly as when the sweep advances by hyperplanes
+  // Σ c'_a = const (c' the cell in the ordering's directions), whose cells are independent
+  // (Detrixhe et al. 2013). So the threads take a hyperplane at a time and the result is the
+  // serial sweep's, bit for bit; one thread sweeps in raster order (better locality).
+  const bool parallel = omp_get_max_threads() > 1;
   for (int order = 0; order < (1 << D); ++order) {
-    Index<D> c;
-    for (int a = 0; a < D; ++a) c[a] = (order >> a) & 1 ? m[a] - 1 : 0;
-    for (std::size_t visited = 0; visited < count; ++visited) {
-      std::size_t n = 0;
-      for (int a = 0; a < D; ++a) n += static_cast<std::size_t>(c[a]) * stride[a];
-      if (!fixed[n]) {
-        double near[D];
+    auto backwards = [&](int a) { return ((order >> a) & 1) != 0; };
+    if (!parallel) {
+      Index<D> c;
+      for (int a = 0; a < D; ++a) c[a] = backwards(a) ? m[a] - 1 : 0;
+      for (std::size_t visited = 0; visited < count; ++visited) {
+        relax(localIndex(c), c);
+        // Next cell of this ordering, x fastest.
         for (int a = 0; a < D; ++a) {
-          near[a] = std::numeric_limits<double>::infinity();
-          if (c[a] > 0) near[a] = std::min(near[a], dist[n - stride[a]]);
-          if (c[a] < m[a] - 1) near[a] = std::min(near[a], dist[n + stride[a]]);
+          if (backwards(a) ? --c[a] >= 0 : ++c[a] < m[a]) break;
+          c[a] = backwards(a) ? m[a] - 1 : 0;
         }
-        std::sort(near, near + D);
-        double x = near[0] + dx;
-        double sum = near[0], sum_sq = near[0] * near[0];
-        for (int k = 1; k < D && x > near[k]; ++k) {
-          sum += near[k];
-          sum_sq += near[k] * near[k];
-          const double kk = k + 1.0;
-          const double disc = sum * sum - kk * (sum_sq - dx * dx);
-          x = (sum + std::sqrt(std::max(0.0, disc))) / kk;
-        }
-        dist[n] = std::min(dist[n], x);
       }
-      // Next cell of this ordering, x fastest.
-      for (int a = 0; a < D; ++a) {
-        const bool backwards = (order >> a) & 1;
-        if (backwards ? --c[a] >= 0 : ++c[a] < m[a]) break;
-        c[a] = backwards ? m[a] - 1 : 0;
+      continue;
+    }
+    int last_plane = 0;
+    for (int a = 0; a < D; ++a) last_plane += m[a] - 1;
+    const int tail = D == 3 ? m[2] - 1 : 0;  // the largest c'_2
+    for (int plane = 0; plane <= last_plane; ++plane) {
+      // Cells with c'_0 + c'_1 (+ c'_2) = plane, rows of c'_0 shared among the threads.
+      const int first0 = std::max(0, plane - (m[1] - 1) - tail), last0 = std::min(m[0] - 1, plane);
+#pragma omp parallel for schedule(static)
+      for (int i = first0; i <= last0; ++i) {
+        const int rest = plane - i;  // c'_1 (+ c'_2)
+        const int first1 = std::max(0, rest - tail), last1 = std::min(m[1] - 1, rest);
+        for (int j = first1; j <= last1; ++j) {
+          Index<D> c;
+          c[0] = backwards(0) ? m[0] - 1 - i : i;
+          c[1] = backwards(1) ? m[1] - 1 - j : j;
+          if constexpr (D == 3) c[2] = backwards(2) ? m[2] - 1 - (rest - j) : rest - j;
+          relax(localIndex(c), c);
+        }
       }
     }
   }
