@@ -1,10 +1,11 @@
 // bench_mlsls: throughput of the MLSLS tracker's particle stages (issue #4 benchmark):
 // particle-to-grid (appendix B: closest particle, MLS fit, Newton projection), grid-to-particle
-// (normals from the fits, reseeding, removal), the MLS interface curvature (a circle-consistent
-// fit per particle of both regions, averaged at each interface face) and particle advection
-// (SSP-RK3 + normal update), in particles per second per thread, for a 3D sphere sampled at
-// n_seed = 16 per interface cell (the curvature fits the particles of both regions, the
-// ambient's and the sphere's, as a bubble's run does, and its rate counts both).
+// (normals and circle-consistent curvatures from the fits, reseeding, removal), the MLS interface
+// curvature (the particles' curvatures averaged at each interface face: as in a run, from
+// grid-to-particle's fits, and as `interface_curvature_refit` with a fit of its own per particle
+// of both regions; its rate counts the particles of both, the ambient's and the sphere's) and
+// particle advection (SSP-RK3 + normal update), in particles per second per thread, for a 3D
+// sphere sampled at n_seed = 16 per interface cell.
 // The grid is sized so the sphere holds the requested particle count; the velocity is a rigid
 // rotation (0.5 cell per substep at the sphere's rim).
 //
@@ -133,9 +134,11 @@ int main(int argc, char** argv) {
       const double p2g = medianSeconds(options.repeat, [&] {
         cpu::reconstructLevelSet(seeded, grid, band, settings, false, exact, phi);
       });
+      // With the curvatures from its fits, as in a run with surface tension.
+      std::vector<double> fitted;
       const double g2p = medianSeconds(options.repeat, [&] {
         ParticleSet<3> set = seeded;
-        cpu::correctParticles(phi, grid, settings, 1, 1, set);
+        cpu::correctParticles(phi, grid, settings, 1, 1, set, &fitted);
       });
       state.interfaces.band = band;
       state.interfaces.phi = {outside, exact};
@@ -143,9 +146,18 @@ int main(int argc, char** argv) {
       state.interfaces.phi_global = Field<float, 3>(grid);
       cpu::projectOverlapsAndRebuild(state.interfaces);
       state.particles = {cpu::seedParticles(outside, grid, settings, 0, 0), seeded};
-      const double both = static_cast<double>(state.particles[0].size() + seeded.size());
       cpu::MlsCurvature<3> curvature(settings);
-      const double kappa = medianSeconds(options.repeat, [&] { curvature.run(state, dt); });
+      // As in a run (grid_to_particle has fitted every particle's curvature this substep), and
+      // with every fit done by the stage itself.
+      cpu::GridToParticle<3>(settings, /*fit_curvatures=*/true).run(state, dt);
+      const std::vector<std::vector<double>> from_g2p = state.particle_curvature;
+      const double kappa = medianSeconds(options.repeat, [&] {
+        state.particle_curvature = from_g2p;
+        state.particle_curvature_substep = state.substep;
+        curvature.run(state, dt);
+      });
+      const double refit = medianSeconds(options.repeat, [&] { curvature.run(state, dt); });
+      const double both = static_cast<double>(state.particles[0].size() + state.particles[1].size());
       cpu::ParticleAdvection<3> advection(settings);
       const double adv = medianSeconds(options.repeat, [&] {
         state.particles.assign(1, seeded);
@@ -158,12 +170,13 @@ int main(int argc, char** argv) {
       };
       for (const Row& row : {Row{"particle_to_grid", p2g, count}, Row{"grid_to_particle", g2p, count},
                              Row{"interface_curvature", kappa, both},
+                             Row{"interface_curvature_refit", refit, both},
                              Row{"advect_interfaces", adv, count}}) {
         const double rate = row.processed / row.seconds / threads;
         csv << seeded.size() << "," << n << "^3," << threads << "," << row.stage << ","
             << row.seconds << "," << rate << "\n";
         std::printf(
-            "%9zu particles  %4d^3  %2d threads  %-19s %8.3f s  %10.0f particles/s/thread\n",
+            "%9zu particles  %4d^3  %2d threads  %-25s %8.3f s  %10.0f particles/s/thread\n",
             seeded.size(), n, threads, row.stage, row.seconds, rate);
         std::fflush(stdout);
       }

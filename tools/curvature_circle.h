@@ -140,7 +140,7 @@ CircleCurvatures measureCircle(const Scene& scene, const CircleCase& c) {
   cpu::ParticleAdvection<D>(settings, exact).initialize(state);
   for (int k = 0; k < c.cycles; ++k) {
     cpu::ParticleToGrid<D>(settings).run(state, 0.0);
-    cpu::GridToParticle<D>(settings).run(state, 0.0);
+    cpu::GridToParticle<D>(settings, /*fit_curvatures=*/true).run(state, 0.0);
   }
   for (const ParticleSet<D>& set : state.particles)
     for (std::size_t p = 0; p < set.size(); ++p) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/regions/initial_interfaces.h"
+#include "core/sim/stage_plan.h"
 #include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/mlsls_tracker.h"
 
@@ -42,7 +43,8 @@ std::unique_ptr<Stage<D>> mlslsStage(StageId id, const Scene& scene) {
     case StageId::kParticleToGrid:
       return std::make_unique<cpu::ParticleToGrid<D>>(mls);
     case StageId::kGridToParticle:
-      return std::make_unique<cpu::GridToParticle<D>>(mls);
+      return std::make_unique<cpu::GridToParticle<D>>(
+          mls, plansStage(scene, StageId::kInterfaceCurvature));
     case StageId::kInterfaceCurvature:
       return std::make_unique<cpu::MlsCurvature<D>>(mls);
     default:

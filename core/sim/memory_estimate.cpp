@@ -40,8 +40,8 @@ double estimate(const Scene& scene) {
     // shape's box (the region's box less its band; a sphere has half of it), once for the
     // region and once for the region across (the ambient samples every boundary too). The
     // default scene: 49k estimated, 19-23k in the run. Per particle its position and normal, the
-    // substep's scratch (fitted normals, neighbour bins with their sorted copy of the positions,
-    // densities, flags) and one MLS fit with its
+    // substep's scratch (fitted normals and curvatures, neighbour bins with their sorted copy of
+    // the positions, densities, flags) and one MLS fit with its
     // neighbours' hull (about 200 B in 2D, 500 B in 3D: frame, coefficients, ~10-20 hull points);
     // per box cell particle-to-grid's status, closest particle and flood-fill marks.
     if (scene.method.tracker == TrackerKind::kMlsls) {
@@ -51,7 +51,7 @@ double estimate(const Scene& scene) {
       double surface = 0.0;
       for (int a = 0; a < D; ++a) surface += 2.0 * shape / std::max(1, hi[a] - lo[a] - margin);
       const double particles = 2.0 * surface * scene.method.particles_per_cell;
-      bytes += particles * (4.0 * D * 8 + 16 + (D == 2 ? 200 : 500)) + n * 6;
+      bytes += particles * (4.0 * D * 8 + 24 + (D == 2 ? 200 : 500)) + n * 6;
     }
   }
   return bytes;

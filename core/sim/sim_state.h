@@ -24,6 +24,12 @@ struct SimState {
   MacField<D> interface_curvature;
   // MLSLS particles E_i, particles[id] for region id (empty with the levelset tracker).
   std::vector<ParticleSet<D>> particles;
+  // particle_curvature[id][p]: the mean curvature of particle p's circle-consistent MLS fit, as
+  // grid_to_particle fitted it in substep particle_curvature_substep (NaN for the particles it
+  // added); the curvature stage of that substep reuses it instead of fitting again. Not saved:
+  // every substep rebuilds it before its use.
+  std::vector<std::vector<double>> particle_curvature;
+  std::int64_t particle_curvature_substep = -1;
   double time = 0.0;
   int frame = 0;             // completed frames; frame f ends at time f / fps
   std::int64_t substep = 0;  // completed substeps since the start (keys reseeding draws)

@@ -20,6 +20,7 @@
 //   the side of the nearest old particle).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "cpu/tracking/level_set_sampling.h"
@@ -43,9 +44,8 @@ void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins
     const std::size_t k = static_cast<std::size_t>(s);
     const std::int64_t p = bins.closest(seeds.position[k], settings.mls_radius * dx);
     if (p >= 0) {
-      const MlsFit<D> fit =
-          fitMls(old, bins, static_cast<std::size_t>(p), settings.mls_radius * dx, dx,
-                 MlsModel::kQuadratic, MlsExtent::kPoints);
+      const MlsFit<D> fit = fitMls(old, bins, static_cast<std::size_t>(p),
+                                   settings.mls_radius * dx, dx, MlsExtent::kPoints);
       const MlsProjection<D> proj = projectOntoMls(fit, seeds.position[k]);
       seeds.position[k] = proj.point;
       seeds.normal[k] = proj.normal;
@@ -58,28 +58,40 @@ void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins
   seeds.keep(keep);
 }
 
+// The curvature stage reuses a particle's fit only where the fit's normal is within 0.8° of the
+// predicted one that framed it (cos ≥ 0.9999): there a fit framed by the corrected normal, as
+// the stage would make, differs from it in the second order of that angle. Where advection
+// turned the normals further (a violent swirl), the stage fits again.
+constexpr double kSharedFitCosine = 0.9999;
+
 }  // namespace
 
 template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
                                   const MlslsSettings& settings, int region, std::uint64_t draw,
-                                  ParticleSet<D>& particles) {
+                                  ParticleSet<D>& particles, std::vector<double>* curvature) {
   CorrectionCounts counts;
   const double dx = grid.dx();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
   // Positions stay where advection put them; normals come from each particle's own MLS fit
-  // (the predicted normal of the advection only builds the fit's frame). The bins serve the
-  // reseeding too: the positions do not change before it.
+  // (the predicted normal of the advection only builds the fit's frame), and so, when asked,
+  // does the curvature stage's circle-consistent curvature (one fit, docs/method.md §5). The
+  // bins serve the reseeding too: the positions do not change before it.
   const NeighbourGrid<D> old_bins(grid, particles.position);
   {
-    const NeighbourGrid<D>& own = old_bins;
     std::vector<Vec<D>> normals(particles.size());
+    if (curvature) curvature->assign(particles.size(), 0.0);
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const std::size_t q = static_cast<std::size_t>(p);
-      const MlsFit<D> fit = fitMls(particles, own, q, settings.mls_radius * dx, dx,
-                                      MlsModel::kQuadratic, MlsExtent::kPoints);
+      const MlsFit<D> fit =
+          fitMls(particles, old_bins, q, settings.mls_radius * dx, dx, MlsExtent::kPoints);
       normals[q] = projectOntoMls(fit, particles.position[q]).normal;
+      if (curvature)
+        (*curvature)[q] =
+            normals[q].dot(particles.normal[q].normalized()) >= kSharedFitCosine
+                ? projectOntoMls(fit, particles.position[q], MlsModel::kCircleConsistent).curvature
+                : std::numeric_limits<double>::quiet_NaN();
     }
     particles.normal = std::move(normals);
   }
@@ -115,8 +127,9 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
     for (const Index<D>& c : sparse) reseeded[phi.storedIndex(c)] = 1;
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       const Index<D> c = grid.cellContaining(seeds.position[k]);
-      if (phi.inBox(c) && reseeded[phi.storedIndex(c)])
-        particles.add(seeds.position[k], seeds.normal[k]);
+      if (!phi.inBox(c) || !reseeded[phi.storedIndex(c)]) continue;
+      particles.add(seeds.position[k], seeds.normal[k]);
+      if (curvature) curvature->push_back(std::numeric_limits<double>::quiet_NaN());
     }
     counts.reseeded_cells = sparse.size();
   }
@@ -149,6 +162,12 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   }
   const std::size_t crowded = particles.size();
   particles.keep(keep);
+  if (curvature) {
+    std::size_t out = 0;
+    for (std::size_t p = 0; p < keep.size(); ++p)
+      if (keep[p]) (*curvature)[out++] = (*curvature)[p];
+    curvature->resize(out);
+  }
   counts.removed = crowded - particles.size();
   return counts;
 }
@@ -157,23 +176,26 @@ template <int D>
 void GridToParticle<D>::run(SimState<D>& state, double) {
   InterfaceState<D>& in = state.interfaces;
   CorrectionCounts total;
+  state.particle_curvature.resize(fit_curvatures_ ? in.phi.size() : 0);
   for (std::size_t id = 0; id < in.phi.size(); ++id) {
-    const CorrectionCounts c =
-        correctParticles(in.phi[id], state.grid, this->settings_, static_cast<int>(id),
-                         static_cast<std::uint64_t>(state.substep) + 1, state.particles[id]);
+    const CorrectionCounts c = correctParticles(
+        in.phi[id], state.grid, this->settings_, static_cast<int>(id),
+        static_cast<std::uint64_t>(state.substep) + 1, state.particles[id],
+        fit_curvatures_ ? &state.particle_curvature[id] : nullptr);
     total.reseeded_cells += c.reseeded_cells;
     total.removed += c.removed;
   }
+  state.particle_curvature_substep = fit_curvatures_ ? state.substep : -1;
   this->diagnostics_ = {{"reseeded_cells", static_cast<double>(total.reseeded_cells)},
                         {"removed", static_cast<double>(total.removed)}};
 }
 
 template CorrectionCounts correctParticles<2>(const RegionalLevelSet<2>&, const Grid<2>&,
                                               const MlslsSettings&, int, std::uint64_t,
-                                              ParticleSet<2>&);
+                                              ParticleSet<2>&, std::vector<double>*);
 template CorrectionCounts correctParticles<3>(const RegionalLevelSet<3>&, const Grid<3>&,
                                               const MlslsSettings&, int, std::uint64_t,
-                                              ParticleSet<3>&);
+                                              ParticleSet<3>&, std::vector<double>*);
 template class GridToParticle<2>;
 template class GridToParticle<3>;
 

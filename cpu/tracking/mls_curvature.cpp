@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/flow/interface_fraction.h"
@@ -83,25 +84,37 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
     std::vector<float>& out = state.interface_curvature.component(axis);
     std::fill(out.begin(), out.end(), 0.0f);
   }
-  // Each particle's curvature: its own circle-consistent fit, at itself (regions on a face only).
+  // Each particle's curvature: its own circle-consistent fit, at itself (regions on a face only),
+  // as grid_to_particle fitted it this substep, else fitted here.
   std::vector<NeighbourGrid<D>> bins;
   bins.reserve(state.particles.size());
   std::vector<std::vector<double>> own(state.particles.size());
   const double r_mls = this->settings_.mls_radius * dx;
+  const bool fitted = state.particle_curvature_substep == state.substep &&
+                      state.particle_curvature.size() == state.particles.size();
+  std::size_t reused = 0;
   for (std::size_t region = 0; region < state.particles.size(); ++region) {
     const ParticleSet<D>& set = state.particles[region];
     static const std::vector<Vec<D>> kNone;  // NeighbourGrid keeps a pointer to its positions
     bins.emplace_back(grid, touched[region] ? set.position : kNone);
     if (!touched[region]) continue;
-    own[region].resize(set.size());
-#pragma omp parallel for schedule(dynamic, 64)
+    if (fitted && state.particle_curvature[region].size() == set.size())
+      own[region].swap(state.particle_curvature[region]);
+    else
+      own[region].assign(set.size(), std::numeric_limits<double>::quiet_NaN());
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : reused)
     for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(set.size()); ++p) {
       const std::size_t q = static_cast<std::size_t>(p);
-      const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsModel::kCircleConsistent,
-                                       MlsExtent::kPoints);
-      own[region][q] = projectOntoMls(fit, set.position[q]).curvature;
+      if (!std::isnan(own[region][q])) {
+        ++reused;
+        continue;
+      }
+      const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsExtent::kPoints);
+      own[region][q] =
+          projectOntoMls(fit, set.position[q], MlsModel::kCircleConsistent).curvature;
     }
   }
+  state.particle_curvature_substep = -1;  // consumed
 
   const double r_avg = dx;
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(faces.size());
@@ -131,6 +144,7 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
     state.interface_curvature.component(face.axis)[face.face] =
         static_cast<float>(0.5 * (kappa[1] - kappa[0]));
   }
+  this->diagnostics_ = {{"reused_fits", static_cast<double>(reused)}};
 }
 
 template class MlsCurvature<2>;

@@ -53,13 +53,13 @@ double meanQuadraticCoefficient(const Eigen::Matrix<double, MlsFit<D>::kBasis, 1
   }
 }
 
-// h, ∇h and ∇∇h of the fit at s (appendix A.2), in scaled coordinates; with the circle term,
-// of h = P + e·P².
+// h, ∇h and ∇∇h of h = β·b at s (appendix A.2), in scaled coordinates; with a circle term
+// e ≠ 0, of h = P + e·P².
 template <int D>
-void heightDerivatives(const MlsFit<D>& fit, const typename MlsFit<D>::Tangent& s, double& h,
+void heightDerivatives(const Eigen::Matrix<double, MlsFit<D>::kBasis, 1>& b, double e,
+                       const typename MlsFit<D>::Tangent& s, double& h,
                        typename MlsFit<D>::Tangent& g,
                        Eigen::Matrix<double, D - 1, D - 1>& hessian) {
-  const auto& b = fit.beta;
   h = b.dot(basis<D>(s));
   if constexpr (D == 2) {
     g[0] = b[1] + 2 * b[2] * s[0];
@@ -69,8 +69,8 @@ void heightDerivatives(const MlsFit<D>& fit, const typename MlsFit<D>::Tangent& 
     g[1] = b[2] + b[4] * s[0] + 2 * b[5] * s[1];
     hessian << 2 * b[3], b[4], b[4], 2 * b[5];
   }
-  if (fit.circle != 0.0) {
-    const double e = fit.circle, factor = 1 + 2 * e * h;
+  if (e != 0.0) {
+    const double factor = 1 + 2 * e * h;
     hessian = factor * hessian + 2 * e * g * g.transpose();
     g *= factor;
     h += e * h * h;
@@ -280,7 +280,7 @@ bool solveLeading(const NormalEquations<D>& system,
 
 template <int D>
 MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, std::size_t p,
-                 double radius, double dx, MlsModel model, MlsExtent extent) {
+                 double radius, double dx, MlsExtent extent) {
   using Tangent = typename MlsFit<D>::Tangent;
   using Coefficients = Eigen::Matrix<double, MlsFit<D>::kBasis, 1>;
   constexpr int kBasis = MlsFit<D>::kBasis;
@@ -290,6 +290,7 @@ MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, 
   const Vec<D> n = set.normal[p].normalized();
   fit.frame = frameFromNormal<D>(n);
   fit.beta.setZero();
+  fit.circle_beta.setZero();
 
   // The neighbours' tangential coordinates, heights and weights (one buffer per thread, reused).
   static thread_local std::vector<Tangent> tangential;
@@ -319,23 +320,23 @@ MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, 
   if (count >= kBasis + 1 &&
       solveLeading<D, kBasis>(system, {{&system.height, &fit.beta}, {&system.height2, &beta2}})) {
     fit.degree = 2;
-    if (model == MlsModel::kCircleConsistent) {
-      // P = h − e·h² with e = m(P) (meanQuadraticCoefficient, linear in β): β(e) = β_h − e·β_h²,
-      // so the fixed point e = m(β_h) − e·m(β_h²) is e = m(β_h) / (1 + m(β_h²)). (Iterating it
-      // contracts by −m(β_h²) per pass, about 0.11·(r_MLS/R)²: slowly or not at all where few
-      // neighbours see a large curvature.) m(β_h²) fits h² ≥ 0 and is positive unless the fit
-      // is wild; there the plain quadratic stands.
-      const double m1 = meanQuadraticCoefficient<D>(fit.beta);
-      const double m2 = meanQuadraticCoefficient<D>(beta2);
-      if (1.0 + m2 > 0.5) {
-        fit.circle = m1 / (1.0 + m2);
-        fit.beta -= fit.circle * beta2;
-      }
+    fit.circle_beta = fit.beta;
+    // P = h − e·h² with e = m(P) (meanQuadraticCoefficient, linear in β): β(e) = β_h − e·β_h²,
+    // so the fixed point e = m(β_h) − e·m(β_h²) is e = m(β_h) / (1 + m(β_h²)). (Iterating it
+    // contracts by −m(β_h²) per pass, about 0.11·(r_MLS/R)²: slowly or not at all where few
+    // neighbours see a large curvature.) m(β_h²) fits h² ≥ 0 and is positive unless the fit
+    // is wild; there the plain quadratic stands.
+    const double m1 = meanQuadraticCoefficient<D>(fit.beta);
+    const double m2 = meanQuadraticCoefficient<D>(beta2);
+    if (1.0 + m2 > 0.5) {
+      fit.circle = m1 / (1.0 + m2);
+      fit.circle_beta -= fit.circle * beta2;
     }
     return fit;
   }
   if (count >= D + 1 && solveLeading<D, D>(system, {{&system.height, &fit.beta}})) {
     fit.degree = 1;
+    fit.circle_beta = fit.beta;
     return fit;
   }
   fit.degree = 0;
@@ -343,9 +344,12 @@ MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, 
 }
 
 template <int D>
-MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x) {
+MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x, MlsModel model) {
   using Tangent = typename MlsFit<D>::Tangent;
   using Square = Eigen::Matrix<double, D - 1, D - 1>;
+  const bool circle = model == MlsModel::kCircleConsistent;
+  const auto& beta = circle ? fit.circle_beta : fit.beta;
+  const double e = circle ? fit.circle : 0.0;
   const Vec<D> xi = fit.frame.transpose() * (x - fit.origin) / fit.scale;
   const Tangent t = xi.template head<D - 1>();
   const double z = xi[D - 1];
@@ -370,7 +374,7 @@ MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x) {
   };
   clampToNeighbours(s);
   for (int iteration = 0; iteration < 20; ++iteration) {
-    heightDerivatives(fit, s, h, g, hess);
+    heightDerivatives<D>(beta, e, s, h, g, hess);
     const double r = z - h;
     const Tangent gradient = -(t - s) - r * g;
     Square m = Square::Identity() + g * g.transpose() - r * hess;
@@ -381,7 +385,7 @@ MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x) {
     clampToNeighbours(s);
     if (step.norm() < 1e-12) break;
   }
-  heightDerivatives(fit, s, h, g, hess);
+  heightDerivatives<D>(beta, e, s, h, g, hess);
   Vec<D> local;
   local.template head<D - 1>() = s;
   local[D - 1] = h;
@@ -401,10 +405,10 @@ MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x) {
 }
 
 template MlsFit<2> fitMls<2>(const ParticleSet<2>&, const NeighbourGrid<2>&, std::size_t, double,
-                             double, MlsModel, MlsExtent);
+                             double, MlsExtent);
 template MlsFit<3> fitMls<3>(const ParticleSet<3>&, const NeighbourGrid<3>&, std::size_t, double,
-                             double, MlsModel, MlsExtent);
-template MlsProjection<2> projectOntoMls<2>(const MlsFit<2>&, const Vec<2>&);
-template MlsProjection<3> projectOntoMls<3>(const MlsFit<3>&, const Vec<3>&);
+                             double, MlsExtent);
+template MlsProjection<2> projectOntoMls<2>(const MlsFit<2>&, const Vec<2>&, MlsModel);
+template MlsProjection<3> projectOntoMls<3>(const MlsFit<3>&, const Vec<3>&, MlsModel);
 
 }  // namespace bubblesim::cpu

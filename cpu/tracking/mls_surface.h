@@ -24,10 +24,13 @@ struct MlsFit {
 
   Vec<D> origin = Vec<D>::Zero();         // x_p
   Eigen::Matrix<double, D, D> frame;      // columns: tangents, then n_p
-  Eigen::Matrix<double, kBasis, 1> beta;  // h in units of scale (ξ/scale)
-  double scale = 1.0;                     // Δx: coordinates are ξ / scale
-  double circle = 0.0;  // e of the circle-consistent model h = P + e·h² (scaled), 0: plain P
-  int degree = -1;      // 2 quadratic, 1 linear, 0 plane; -1 none
+  Eigen::Matrix<double, kBasis, 1> beta;  // MlsModel::kQuadratic: h = β·b, in units of scale
+  // MlsModel::kCircleConsistent: h = P + e·h² with P = circle_beta·b and e = circle (scaled);
+  // circle_beta = beta and e = 0 where the model does not apply (degree < 2, a wild fit).
+  Eigen::Matrix<double, kBasis, 1> circle_beta;
+  double circle = 0.0;
+  double scale = 1.0;  // Δx: coordinates are ξ / scale
+  int degree = -1;     // 2 quadratic, 1 linear, 0 plane; -1 none
   int neighbours = 0;   // particles the fit used
   // The neighbours' ξ⊤/scale that bound the projection's tangential clamp: their convex hull
   // or all of them (MlsExtent); the clamp is the same either way.
@@ -46,11 +49,12 @@ struct MlsProjection {
   bool clamped;      // the tangential adjustment (appendix B eq. 3) bound the solution
 };
 
-// Which surface the fit models.
+// Which surface of a fit a projection evaluates (one fit holds both: the same least-squares
+// system with two right-hand sides).
 enum class MlsModel {
   kQuadratic,  // the appendix's h = P(ξ⊤) = β·b: reproduces a quadratic exactly
-  // h = P + e·h² with e = half the mean of P's second derivatives, fitted by a fixed point on
-  // P = h − e·h²: reproduces a circle or sphere exactly (z = c(|ξ⊤|² + z²)), where the
+  // h = P + e·h² with e = half the mean of P's second derivatives, the fixed point of
+  // P = h − e·h² (solved in closed form): reproduces a circle or sphere exactly (z = c(|ξ⊤|² + z²)), where the
   // quadratic's curvature is biased by +0.11·(r_MLS/R)² (its fit of the circle's t⁴ term;
   // docs/validation/curvature_circle.md). Evaluated as h ≈ P + e·P² (exact at s = 0, off by
   // ~2e²P³ away from it: the curvature stage evaluates each fit at its own particle). Exact for
@@ -65,16 +69,16 @@ enum class MlsModel {
 // particle's own normal and curvature, a reseeded particle).
 enum class MlsExtent { kHull, kPoints };
 
-// Fits the MLS surface at particle p of `set` over the neighbours within `radius` (r_MLS).
-// Falls back to a linear fit, then to the tangent plane of n_p, when the neighbours cannot
-// determine a quadratic (too few, or rank-deficient).
+// Fits the MLS surface at particle p of `set` over the neighbours within `radius` (r_MLS), both
+// models. Falls back to a linear fit, then to the tangent plane of n_p, when the neighbours
+// cannot determine a quadratic (too few, or rank-deficient).
 template <int D>
 MlsFit<D> fitMls(const ParticleSet<D>& set, const NeighbourGrid<D>& neighbours, std::size_t p,
-                 double radius, double dx, MlsModel model = MlsModel::kQuadratic,
-                 MlsExtent extent = MlsExtent::kHull);
+                 double radius, double dx, MlsExtent extent = MlsExtent::kHull);
 
 // Closest point of the fit to x (Newton, ≤ 20 iterations, with the tangential clamp).
 template <int D>
-MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x);
+MlsProjection<D> projectOntoMls(const MlsFit<D>& fit, const Vec<D>& x,
+                                MlsModel model = MlsModel::kQuadratic);
 
 }  // namespace bubblesim::cpu

@@ -79,12 +79,18 @@ class ParticleToGrid : public MlslsStage<D> {
 };
 
 // Stage "grid_to_particle": MLS normals, reseed, remove (E_i stays where advection put it).
+// With `fit_curvatures` (the scene has the MLS curvature stage) the same fits give each
+// particle's circle-consistent curvature (SimState::particle_curvature).
 template <int D>
 class GridToParticle : public MlslsStage<D> {
  public:
-  using MlslsStage<D>::MlslsStage;
+  GridToParticle(MlslsSettings settings, bool fit_curvatures)
+      : MlslsStage<D>(settings), fit_curvatures_(fit_curvatures) {}
   std::string name() const override { return "grid_to_particle"; }
   void run(SimState<D>& state, double dt) override;
+
+ private:
+  bool fit_curvatures_;
 };
 
 // Stage "interface_curvature": κ at each interface face from both regions' particles: the mean
@@ -151,13 +157,16 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
                                 const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi,
                                 const InterfaceTravel* travel = nullptr);
 
-// Grid-to-particle for one region: normals from the particles' MLS fits, reseeding, removal.
+// Grid-to-particle for one region: normals from the particles' MLS fits, reseeding, removal;
+// with `curvature`, each surviving particle's circle-consistent curvature from the same fit
+// (NaN for the reseeded ones), in the particles' final order.
 struct CorrectionCounts {
   std::size_t reseeded_cells = 0, removed = 0;
 };
 template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
                                   const MlslsSettings& settings, int region, std::uint64_t draw,
-                                  ParticleSet<D>& particles);
+                                  ParticleSet<D>& particles,
+                                  std::vector<double>* curvature = nullptr);
 
 }  // namespace bubblesim::cpu

@@ -83,12 +83,13 @@ TEST(TestMlsSurface, CircleConsistentFitReproducesCirclesAndSpheres) {
     const double exact = (D - 1) / radius;
     for (std::size_t p = 0; p < 20; ++p) {
       const Vec<D> x = set.position[p] + 0.3 * dx * set.normal[p];
-      const MlsFit<D> fit = fitMls(set, bins, p, 2 * dx, dx, MlsModel::kCircleConsistent);
+      const MlsFit<D> fit = fitMls(set, bins, p, 2 * dx, dx);
       ASSERT_EQ(fit.degree, 2);
-      const double m = D == 2 ? fit.beta[2] : 0.5 * (fit.beta[3] + fit.beta[5]);
+      const auto& b = fit.circle_beta;
+      const double m = D == 2 ? b[2] : 0.5 * (b[3] + b[5]);
       EXPECT_NEAR(fit.circle, m, 1e-12 * std::abs(m)) << "D " << D << " particle " << p;
-      const MlsProjection<D> circle = projectOntoMls(fit, x);
-      const MlsProjection<D> quadratic = projectOntoMls(fitMls(set, bins, p, 2 * dx, dx), x);
+      const MlsProjection<D> circle = projectOntoMls(fit, x, MlsModel::kCircleConsistent);
+      const MlsProjection<D> quadratic = projectOntoMls(fit, x);
       EXPECT_NEAR(circle.curvature, exact, 1e-6 * exact) << "D " << D << " particle " << p;
       EXPECT_NEAR((circle.point - centre).norm(), radius, 1e-6 * dx);
       EXPECT_NEAR(circle.distance, 0.3 * dx, 1e-6 * dx);
@@ -134,9 +135,8 @@ TEST(TestMlsSurface, ClampIsTheSameWithTheHullOrAllNeighbours) {
   std::normal_distribution<double> gauss;
   int clamped = 0;
   for (std::size_t p = 0; p < 40; ++p) {
-    const MlsFit<3> hull = fitMls(set, bins, p, 2 * dx, dx, MlsModel::kQuadratic, MlsExtent::kHull);
-    const MlsFit<3> all =
-        fitMls(set, bins, p, 2 * dx, dx, MlsModel::kQuadratic, MlsExtent::kPoints);
+    const MlsFit<3> hull = fitMls(set, bins, p, 2 * dx, dx, MlsExtent::kHull);
+    const MlsFit<3> all = fitMls(set, bins, p, 2 * dx, dx, MlsExtent::kPoints);
     EXPECT_LT(hull.extent.size(), all.extent.size());
     const Vec<3> x = set.position[p] + 3 * dx * Vec<3>(gauss(rng), gauss(rng), gauss(rng));
     const MlsProjection<3> a = projectOntoMls(hull, x), b = projectOntoMls(all, x);

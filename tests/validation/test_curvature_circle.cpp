@@ -71,5 +71,58 @@ TEST(TestCurvatureCircle, MlsCurvatureAtEightCellsPerRadius) {
   EXPECT_LT(ls.max, 6e-3);
 }
 
+Vec<2> centreOf(const Scene& scene) {
+  const auto& centre = scene.regions.front().shape.center;
+  return Vec<2>(centre[0], centre[1]);
+}
+
+// The curvature stage takes each particle's curvature from grid-to-particle's fit of the same
+// substep (one fit per particle, SimState::particle_curvature) where the fit's normal barely
+// turned from the one that framed it. From the second pass on, as in a run (the normals come
+// from the previous substep's fits), refitting every particle gives the same face curvatures to
+// rounding. (After the first pass on grid-seeded normals, whose frames turn by up to 0.8°, they
+// differ by up to 7.8e-4·(1/R), mean error 6.6e-4 against 6.2e-4: a run seeds onto the exact
+// shapes with exact normals.)
+TEST(TestCurvatureCircle, CurvatureStageReusesTheGridToParticleFits) {
+  std::ifstream in(BUBBLESIM_SOURCE_DIR "/configs/validation/curvature_circle.json");
+  const nlohmann::json base = nlohmann::json::parse(in);
+  study::CircleCase c = study::randomCircleCase(base.value("seed", 1u), 8.0, 0, 2);
+  c.grid_seeded = true;
+  const Scene scene = study::circleScene(base, c);
+  const cpu::MlslsSettings settings = cpu::MlslsSettings::fromScene(scene);
+  SimState<2> state = makeInitialState<2>(scene);
+  cpu::ParticleAdvection<2>(settings).initialize(state);
+  for (int pass = 0; pass < 2; ++pass) {
+    cpu::ParticleToGrid<2>(settings).run(state, 0.0);
+    cpu::GridToParticle<2>(settings, /*fit_curvatures=*/true).run(state, 0.0);
+  }
+  SimState<2> refit = state;
+  refit.particle_curvature_substep = -1;  // as if grid-to-particle had not fitted them
+
+  cpu::MlsCurvature<2> reusing(settings), fitting(settings);
+  reusing.run(state, 0.0);
+  fitting.run(refit, 0.0);
+  std::size_t particles = 0;
+  for (const ParticleSet<2>& set : state.particles) particles += set.size();
+  EXPECT_GT(reusing.diagnostics().at("reused_fits"), 0.9 * static_cast<double>(particles));
+  EXPECT_EQ(fitting.diagnostics().at("reused_fits"), 0.0);
+  const double radius = scene.regions.front().shape.radius;
+  double largest = 0.0;
+  std::size_t faces = 0;
+  for (int axis = 0; axis < 2; ++axis)
+    for (std::size_t f = 0; f < state.interface_curvature.component(axis).size(); ++f) {
+      const double a = state.interface_curvature.component(axis)[f];
+      const double b = refit.interface_curvature.component(axis)[f];
+      faces += a != 0.0 ? 1 : 0;
+      largest = std::max(largest, std::abs(a - b) * radius);
+    }
+  ASSERT_GT(faces, 40u);
+  const Errors shared = errors(study::faceCurvatures(state, centreOf(scene), radius, 1));
+  const Errors own = errors(study::faceCurvatures(refit, centreOf(scene), radius, 1));
+  std::printf("shared: mean %.3e max %.3e; own fits: mean %.3e max %.3e; largest difference %.3e\n",
+              shared.mean, shared.max, own.mean, own.max, largest);
+  EXPECT_LT(largest, 1e-5);
+}
+
 }  // namespace
 }  // namespace bubblesim
