@@ -93,8 +93,14 @@ void redistance(RegionalLevelSet<D>& phi, const Grid<D>& grid) {
   // already updated and the downwind ones not, exactly as when the sweep advances by hyperplanes
   // Σ c'_a = const (c' the cell in the ordering's directions), whose cells are independent
   // (Detrixhe et al. 2013). So the threads take a hyperplane at a time and the result is the
-  // serial sweep's, bit for bit; one thread sweeps in raster order (better locality).
-  const bool parallel = omp_get_max_threads() > 1;
+  // serial sweep's, bit for bit. One thread, or hyperplanes too small to pay for a parallel
+  // loop each (under kCellsPerPlane on average: a 2D bubble at 80×160 swept 4× slower on two
+  // threads than on one), sweep in raster order, which also reads memory in order.
+  constexpr std::size_t kCellsPerPlane = 512;
+  int planes = 1;
+  for (int a = 0; a < D; ++a) planes += m[a] - 1;
+  const bool parallel =
+      omp_get_max_threads() > 1 && count >= kCellsPerPlane * static_cast<std::size_t>(planes);
   for (int order = 0; order < (1 << D); ++order) {
     auto backwards = [&](int a) { return ((order >> a) & 1) != 0; };
     if (!parallel) {
@@ -110,8 +116,7 @@ void redistance(RegionalLevelSet<D>& phi, const Grid<D>& grid) {
       }
       continue;
     }
-    int last_plane = 0;
-    for (int a = 0; a < D; ++a) last_plane += m[a] - 1;
+    const int last_plane = planes - 1;
     const int tail = D == 3 ? m[2] - 1 : 0;  // the largest c'_2
     for (int plane = 0; plane <= last_plane; ++plane) {
       // Cells with c'_0 + c'_1 (+ c'_2) = plane, rows of c'_0 shared among the threads.
