@@ -4,6 +4,7 @@ add_executable(bubblesim
   validate_command.cpp
   sweep_command.cpp
   info_command.cpp
+  output_folder.cpp
   scene_loading.cpp
   scene_summary.cpp
   backend.cpp

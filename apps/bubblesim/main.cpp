@@ -23,6 +23,11 @@ int fail(int code, const std::string& message) {
   return code;
 }
 
+// A path option given as '' would silently mean "not given".
+const CLI::Validator kNotEmpty(
+    [](std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); },
+    "PATH");
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,8 +39,9 @@ int main(int argc, char** argv) {
   RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "Simulate a scene and write OpenVDB frames");
   run_cmd->add_option("scene", run.scene.path, "Scene JSON file (default: the embedded scene)");
-  run_cmd->add_option("--out", run.out,
-                      "Output folder (default: scene output.folder, else out/<name>)");
+  run_cmd
+      ->add_option("--out", run.out, "Output folder (default: scene output.folder, else out/<name>)")
+      ->check(kNotEmpty);
   run_cmd->add_option("--frames", run.frames, "Frames to write: A-B or N (simulation starts at 1)");
   run_cmd
       ->add_option("--threads", run.threads,
@@ -74,7 +80,9 @@ int main(int argc, char** argv) {
                    "Continue from the checkpoint of this frame (implies --resume)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--force", run.force,
-                    "Resume even from a checkpoint written for another scene hash");
+                    "Resume even from a checkpoint written for another scene hash; without "
+                    "--resume, replace another scene's run in --out (its frames, report and "
+                    "checkpoints)");
 
   ValidateOptions validate;
   CLI::App* validate_cmd =
@@ -101,8 +109,10 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--set", sweep.scene.overrides, "Override a scene value in every variant")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  sweep_cmd->add_option("--out", sweep.out,
-                        "Write variant_<i>.json and manifest.json here (default: print only)");
+  sweep_cmd
+      ->add_option("--out", sweep.out,
+                   "Write variant_<i>.json and manifest.json here (default: print only)")
+      ->check(kNotEmpty);
   sweep_cmd->add_option("--max-memory", sweep.max_memory, kMaxMemoryHelp);
 
   std::string info_path;

@@ -8,10 +8,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "apps/bubblesim/backend.h"
 #include "apps/bubblesim/commands.h"
 #include "apps/bubblesim/exit_codes.h"
+#include "apps/bubblesim/output_folder.h"
 #include "apps/bubblesim/progress.h"
 #include "apps/bubblesim/scene_loading.h"
 #include "apps/bubblesim/thread_limit.h"
@@ -101,13 +103,18 @@ void warn(const std::string& text) {
   std::cerr << "bubblesim: warning: " << text << "\n";
 }
 
+// Where a resumed run continues: after `frame` (0: from the start), from checkpoint `path`.
+struct ResumePoint {
+  int frame = 0;
+  std::string path;
+};
+
 // --resume / --resume-from: restores the newest checkpoint in <folder>/checkpoints that validates
-// (a damaged one is reported and skipped) and the report's rows up to its frame. Returns the
-// frame it continues after (0: no checkpoint, from the start).
+// (a damaged one is reported and skipped) and the report's rows up to its frame, into memory
+// only: it writes nothing, so a refused resume leaves the folder as it was.
 template <int D>
-int resumeRun(Simulation<D>& sim, const Scene& scene, const RunOptions& options,
-              const std::string& folder, const FrameRange& range, RunReport& report,
-              Progress& progress) {
+ResumePoint resumeRun(Simulation<D>& sim, const Scene& scene, const RunOptions& options,
+                      const std::string& folder, const FrameRange& range, RunReport& report) {
   auto found = listCheckpoints(folder);
   if (options.resume_from > 0) {
     std::vector<std::pair<int, std::string>> picked;
@@ -167,8 +174,7 @@ int resumeRun(Simulation<D>& sim, const Scene& scene, const RunOptions& options,
     if (kept != frame)
       warn(folder + "/report.json holds " + std::to_string(kept) + " of the " +
            std::to_string(frame) + " frame rows before the checkpoint");
-    progress.message("resuming after frame " + std::to_string(frame) + " from " + path);
-    return frame;
+    return {frame, path};
   }
   if (options.resume_from > 0)
     throw CommandError{exit_code::kNoInput, "--resume-from " + std::to_string(options.resume_from) +
@@ -176,7 +182,7 @@ int resumeRun(Simulation<D>& sim, const Scene& scene, const RunOptions& options,
                                                 " cannot be used"};
   warn("--resume: no usable checkpoint in " + checkpointFolder(folder) +
        "/; starting from frame 1");
-  return 0;
+  return {};
 }
 
 // --out, else the scene's output.folder, else out/<scene name>; a --vary variant's subfolder.
@@ -187,14 +193,23 @@ std::string outputFolder(const Scene& scene, const RunOptions& options, const Ru
   return folder + context.folder_suffix;
 }
 
-// Creates the output folder with the resolved scene in it; a signal before that stops the run
-// with nothing written.
-void createOutputFolder(const std::string& folder, const Scene& scene) {
+// Creates the output folder and takes its lock; with `clear` (--force over another scene's run)
+// removes that run's files; removes the temporaries of killed runs; writes the resolved scene.
+// A signal before that stops the run with nothing written.
+std::unique_ptr<FolderLock> claimOutputFolder(const std::string& folder, const Scene& scene,
+                                              bool clear) {
   if (g_stop.load())
     throw CommandError{exit_code::kStopped, "stopped by signal " + std::to_string(g_signal.load()) +
                                                 " before the first frame; nothing was written"};
   ensureWritableFolder(folder);
+  auto lock = std::make_unique<FolderLock>(folder);
+  if (clear)
+    warn(folder + ": --force: removed " + std::to_string(clearOtherScene(folder)) +
+         " files of another scene's run");
+  if (const int stale = removeStaleTemporaries(folder); stale > 0)
+    warn(folder + ": removed " + std::to_string(stale) + " temporary files of an interrupted run");
   writeFileAtomically(folder + "/scene.resolved.json", scene.resolved.dump(2) + "\n");
+  return lock;
 }
 
 RunReport startReport(const std::string& folder, const Scene& scene, const RunOptions& options,
@@ -368,17 +383,24 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
   const FrameSizeEstimate frame_size = estimateFrameSize(sim.state().interfaces, scene.output,
                                                          scene.method.particles_per_cell, grid);
 
-  // Nothing is created on disk before the scene has passed every check.
+  // Nothing is created on disk before the scene, the checkpoint to resume from and the folder's
+  // owner have passed every check.
   const std::string folder = outputFolder(scene, options, context);
-  createOutputFolder(folder, scene);
   RunReport report = startReport(folder, scene, options, context, backend, threads, frame_size);
+  const bool resume = options.resume || options.resume_from > 0;
+  const ResumePoint resumed =
+      resume ? resumeRun(sim, scene, options, folder, range, report) : ResumePoint{};
+  const FolderOwner owner = folderOwner(folder, scene);
+  const bool fresh = resumed.frame == 0;  // a resumed run's checkpoint already vouched for it
+  if (fresh) requireOwnFolder(folder, owner, options.force);
+  const auto lock = claimOutputFolder(folder, scene, fresh && owner.present && !owner.same_scene);
   const FrameWriter<D> writer(folder, scene.output, grid);
   Progress progress(range.first, range.last);
   announceRun(progress, scene, sim, context, backend, threads, range, folder);
-
-  const bool resume = options.resume || options.resume_from > 0;
-  const int start_frame =
-      resume ? resumeRun(sim, scene, options, folder, range, report, progress) : 0;
+  if (!fresh)
+    progress.message("resuming after frame " + std::to_string(resumed.frame) + " from " +
+                     resumed.path);
+  const int start_frame = resumed.frame;
   Checkpoints checkpoints(folder, scene, options, progress, start_frame);
 
   for (int f = start_frame + 1; f <= range.last; ++f) {

@@ -32,6 +32,9 @@ std::vector<double> zeros(int d) {
 // Names become OpenVDB grid names and file names: keep them portable.
 void requirePortableName(const std::string& value, const std::string& pointer) {
   if (value.empty()) throw SceneError(pointer, "must not be empty");
+  // A scene's name is a folder (out/<name>) and a prefix of file names: "." and ".." name folders.
+  if (value.find_first_not_of('.') == std::string::npos)
+    throw SceneError(pointer, "\"" + value + "\" names a folder, not a scene; use a letter or digit");
   for (char c : value) {
     if (!isPortableChar(c))
       throw SceneError(pointer, "\"" + value + "\" may use only letters, digits, '_', '-' and '.'");

@@ -1,0 +1,158 @@
+#include "apps/bubblesim/output_folder.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/bubblesim/commands.h"
+#include "apps/bubblesim/exit_codes.h"
+#include "core/io/checkpoint.h"
+
+namespace bubblesim {
+namespace {
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+std::string hostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+// The entries of a folder (none when it cannot be read).
+std::vector<std::string> entriesOf(const std::string& folder) {
+  std::vector<std::string> names;
+  if (DIR* dir = opendir(folder.c_str())) {
+    while (const dirent* entry = readdir(dir)) names.push_back(entry->d_name);
+    closedir(dir);
+  }
+  return names;
+}
+
+std::string baseName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+bool removeFile(const std::string& path) { return std::remove(path.c_str()) == 0; }
+
+}  // namespace
+
+FolderOwner folderOwner(const std::string& folder, const Scene& scene) {
+  FolderOwner owner;
+  const nlohmann::json report = readJson(folder + "/report.json");
+  if (report.is_object() && report.contains("scene") && report["scene"].is_object()) {
+    owner.present = true;
+    owner.hash = report["scene"].value("hash", "");
+    owner.name = report["scene"].value("name", "");
+    owner.same_scene = owner.hash == scene.hash;
+    return owner;
+  }
+  const nlohmann::json resolved = readJson(folder + "/scene.resolved.json");
+  if (!resolved.is_null()) {  // a run that ended before its first frame's report
+    owner.present = true;
+    owner.name = resolved.is_object() ? resolved.value("name", "") : "";
+    owner.same_scene = resolved == scene.resolved;
+  }
+  return owner;
+}
+
+void requireOwnFolder(const std::string& folder, const FolderOwner& owner, bool force) {
+  if (!owner.present || owner.same_scene || force) return;
+  const std::string which =
+      "scene \"" + owner.name + "\"" + (owner.hash.empty() ? "" : " (hash " + owner.hash + ")");
+  throw CommandError{exit_code::kCannotCreate,
+                     folder + ": holds the run of another " + which +
+                         "; choose another --out, or add --force to remove that run's frames, "
+                         "report and checkpoints first"};
+}
+
+std::string FolderLock::pathIn(const std::string& folder) { return folder + "/.bubblesim.lock"; }
+
+FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
+  const std::string host = hostName();
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd >= 0) {
+      const nlohmann::json lock = {{"pid", static_cast<long>(getpid())},
+                                   {"host", host},
+                                   {"started", static_cast<long long>(std::time(nullptr))}};
+      const std::string text = lock.dump() + "\n";
+      const bool written = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+      close(fd);
+      if (!written) {
+        removeFile(path_);
+        throw CommandError{exit_code::kCannotCreate, path_ + ": cannot write the lock file"};
+      }
+      return;
+    }
+    if (errno != EEXIST)
+      throw CommandError{exit_code::kCannotCreate,
+                         path_ + ": cannot create the lock file: " + std::strerror(errno)};
+    const nlohmann::json held = readJson(path_);
+    const long pid = held.is_object() ? held.value("pid", 0L) : 0L;
+    const std::string holder = held.is_object() ? held.value("host", "") : "";
+    const bool gone = holder == host && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 &&
+                      errno == ESRCH;
+    if (gone && attempt == 0) {
+      std::cerr << "bubblesim: warning: " << path_ << ": removing the stale lock of pid " << pid
+                << " (no such process on " << host << ")\n";
+      removeFile(path_);
+      continue;
+    }
+    std::ostringstream why;
+    why << path_ << ": the folder is in use by another run";
+    if (pid > 0) why << " (pid " << pid << " on " << (holder.empty() ? "?" : holder) << ")";
+    why << "; wait for it to end, or remove the lock file if that run is gone";
+    throw CommandError{exit_code::kCannotCreate, why.str()};
+  }
+}
+
+FolderLock::~FolderLock() { removeFile(path_); }
+
+int clearOtherScene(const std::string& folder) {
+  int removed = 0;
+  const nlohmann::json report = readJson(folder + "/report.json");
+  if (report.is_object() && report.contains("frames") && report["frames"].is_array())
+    for (const nlohmann::json& row : report["frames"])
+      for (const char* key : {"file", "particles_file"})
+        if (row.is_object() && row.contains(key) && row[key].is_string())
+          removed += removeFile(folder + "/" + baseName(row[key].get<std::string>())) ? 1 : 0;
+  for (const auto& checkpoint : listCheckpoints(folder))
+    removed += removeFile(checkpoint.second) ? 1 : 0;
+  rmdir(checkpointFolder(folder).c_str());  // when empty now
+  for (const char* name : {"report.json", "scene.resolved.json"})
+    removed += removeFile(folder + "/" + name) ? 1 : 0;
+  return removed;
+}
+
+int removeStaleTemporaries(const std::string& folder) {
+  int removed = 0;
+  for (const std::string& where : {folder, checkpointFolder(folder)})
+    for (const std::string& name : entriesOf(where))
+      if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
+        removed += removeFile(where + "/" + name) ? 1 : 0;
+  return removed;
+}
+
+}  // namespace bubblesim

@@ -1,0 +1,51 @@
+// \brief One output folder, one scene, one run at a time (docs/batch.md "The output folder"):
+// what `bubblesim run` checks and claims before it writes anything into its --out folder.
+#pragma once
+
+#include <string>
+
+#include "core/scene/scene.h"
+
+namespace bubblesim {
+
+// What the folder already holds from an earlier run: the scene hash and name of its report (or,
+// without a report, of its resolved scene), and whether that scene is this one.
+struct FolderOwner {
+  bool present = false;  // a report.json or scene.resolved.json is there
+  bool same_scene = true;
+  std::string hash, name;
+};
+
+// Reads `folder`'s report.json (else its scene.resolved.json) and compares it with `scene`.
+// Writes nothing; a missing folder has no owner.
+FolderOwner folderOwner(const std::string& folder, const Scene& scene);
+
+// Refuses (exit 73) a folder that holds another scene's run unless `force`.
+void requireOwnFolder(const std::string& folder, const FolderOwner& owner, bool force);
+
+// <folder>/.bubblesim.lock, held while the run writes: it names the run's pid, host and start.
+// A second run on the folder is refused (exit 73); a lock whose pid is gone on this host is
+// stale, reported and taken over. Released when the run ends, also by an error or a signal.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& folder);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+  static std::string pathIn(const std::string& folder);
+
+ private:
+  std::string path_;
+};
+
+// With the lock held, for --force over another scene's run: removes its frames and particle
+// files (those its report names), its report, resolved scene and checkpoints. Returns the files
+// removed.
+int clearOtherScene(const std::string& folder);
+
+// With the lock held: removes the temporary files that killed runs left behind
+// (.<name>.tmp.<pid>, here and in checkpoints/). Returns the files removed.
+int removeStaleTemporaries(const std::string& folder);
+
+}  // namespace bubblesim
