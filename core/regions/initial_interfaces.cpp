@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/regions/shape_sdf.h"
+#include "core/scene/number_text.h"
 #include "core/scene/scene_error.h"
 
 namespace bubblesim {
@@ -100,7 +101,7 @@ InterfaceState<D> buildInitialInterfaces(const Scene& scene, const Grid<D>& grid
                        "region \"" + spec.name +
                            "\" covers no cell centre of the domain: it lies outside the domain "
                            "or is smaller than a cell (dx = " +
-                           std::to_string(grid.dx()) +
+                           numberText(grid.dx()) +
                            "); move it inside or refine /domain/resolution");
     state.phi[static_cast<std::size_t>(id)] = std::move(phi);
   }

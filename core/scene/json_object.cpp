@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/scene/number_text.h"
 #include "core/scene/scene_error.h"
 
 namespace bubblesim {
@@ -280,16 +281,12 @@ void JsonObject::rejectNotSupportedYet(const std::string& key, const std::string
 namespace {
 
 // A bound as the errors print it: 0, 2, 1e+09.
-std::string boundText(double bound) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", bound);
-  return text;
-}
+std::string boundText(double bound) { return numberText(bound); }
 
-// A value as the errors print it: integers as integers, numbers with std::to_string.
+// A value as the errors print it: integers as integers, numbers with six significant digits.
 std::string valueText(const Parameter& p, double value) {
   return p.type == ParameterType::kInteger ? std::to_string(static_cast<int>(value))
-                                           : std::to_string(value);
+                                           : numberText(value);
 }
 
 bool belowMinimum(const ParameterBound& b, double value) {

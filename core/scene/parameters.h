@@ -107,15 +107,29 @@ inline constexpr Parameter kQuality =
     declare("/quality", T::kString, "preset for the method and time keys left out")
         .defaultsTo("production")
         .oneOf(kQualityNames);
+// The physical ranges below (SI units) keep the solve's arithmetic meaningful: a density of
+// 1e-300 or a gravity of 1e300 would run into NaN residuals instead of a message.
 inline constexpr Parameter kSurfaceTension =
-    declare("/surface_tension", T::kNumber, "gamma_0, N/m").defaultsTo(0.0).atLeast(0);
+    declare("/surface_tension", T::kNumber, "gamma_0, N/m")
+        .defaultsTo(0.0)
+        .atLeast(0)
+        .atMost(1e6)
+        .asInterval(" N/m (a physical range; beyond it the solve's numbers lose their meaning)");
+inline constexpr Parameter kGravity =
+    declare("/gravity/*", T::kNumber, "gravity component, m/s^2")
+        .atLeast(-1e6)
+        .atMost(1e6)
+        .asInterval(" m/s^2 (a physical range; beyond it the solve's numbers lose their meaning)");
 inline constexpr Parameter kRegions =
     declare("/regions", T::kArray, "regions 1, 2, ... (region 0 is the ambient)").defaultsTo("[]");
 
 // Domain. More than 1e9 cells along one axis would overflow int (and no machine holds such a
 // grid).
 inline constexpr Parameter kDomainSize =
-    declare("/domain/size/*", T::kNumber, "edge length, m").above(0);
+    declare("/domain/size/*", T::kNumber, "edge length, m")
+        .atLeast(1e-9)
+        .atMost(1e9)
+        .asInterval(" m (a physical range; beyond it the solve's numbers lose their meaning)");
 // One integer: cells along x (the parser checks each axis's cells against kResolutionPerAxis).
 inline constexpr Parameter kResolution =
     declareInteger("/domain/resolution", "cells along x").atLeast(1);
@@ -126,7 +140,9 @@ inline constexpr Parameter kResolutionPerAxis =
 inline constexpr Parameter kFps =
     declare("/time/fps", T::kNumber, "frames per second of simulated time")
         .defaultsTo(24.0)
-        .above(0);
+        .above(0)
+        .atMost(1e9)
+        .asInterval(" (a physical range; beyond it the solve's numbers lose their meaning)");
 inline constexpr Parameter kFrames =
     declareInteger("/time/frames", "frames to simulate").defaultsTo(48).atLeast(1);
 // CFL <= 2 keeps particle motion per substep below r_N/2 (docs/method.md §2).
@@ -141,11 +157,16 @@ inline constexpr Parameter kMaxSubsteps =
 
 // Phases and regions.
 inline constexpr Parameter kDensity =
-    declare("/phases/*/density", T::kNumber, "density, kg/m^3").above(0);
+    declare("/phases/*/density", T::kNumber, "density, kg/m^3")
+        .atLeast(1e-6)
+        .atMost(1e8)
+        .asInterval(" kg/m^3 (a physical range; beyond it the solve's numbers lose their meaning)");
 inline constexpr Parameter kViscosity =
     declare("/phases/*/viscosity", T::kNumber, "dynamic viscosity, Pa s; 0 = inviscid")
         .defaultsTo(0.0)
-        .atLeast(0);
+        .atLeast(0)
+        .atMost(1e8)
+        .asInterval(" Pa s (a physical range; beyond it the solve's numbers lose their meaning)");
 inline constexpr Parameter kAmbientName =
     declare("/ambient/name", T::kString, "region 0's name").defaultsTo("ambient");
 inline constexpr Parameter kRadius =
@@ -226,6 +247,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kSeed,
     &param::kQuality,
     &param::kSurfaceTension,
+    &param::kGravity,
     &param::kRegions,
     &param::kDomainSize,
     &param::kResolution,

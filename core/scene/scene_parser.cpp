@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/scene/json_object.h"
+#include "core/scene/number_text.h"
 #include "core/scene/parameters.h"
 #include "core/scene/quality_preset.h"
 #include "core/scene/scene_error.h"
@@ -137,8 +138,8 @@ void parseDomain(JsonObject o, int d, DomainSpec& domain) {
       if (std::abs(n - std::round(n)) > 1e-6 * n)
         throw SceneError(o.pointerOf("resolution"),
                          "size along " + std::string(kAxisNames[a]) + " (" +
-                             std::to_string(size[a]) + ") is not a whole number of cells of dx = " +
-                             std::to_string(dx) + "; give the resolution per axis or change size");
+                             numberText(size[a]) + ") is not a whole number of cells of dx = " +
+                             numberText(dx) + "; give the resolution per axis or change size");
       cells[static_cast<std::size_t>(a)] = static_cast<int>(std::round(n));
     }
     res = cells;
@@ -160,10 +161,10 @@ void parseDomain(JsonObject o, int d, DomainSpec& domain) {
     if (std::abs(dxa - domain.dx) > 1e-9 * domain.dx) {
       const long cells_a = std::max(1L, std::lround(size[a] / domain.dx));
       throw SceneError(o.pointerOf("resolution") + "/" + std::to_string(a),
-                       "cells must be cubic: size/resolution is " + std::to_string(domain.dx) +
-                           " along x but " + std::to_string(dxa) + " along " + kAxisNames[a] +
+                       "cells must be cubic: size/resolution is " + numberText(domain.dx) +
+                           " along x but " + numberText(dxa) + " along " + kAxisNames[a] +
                            "; use " + std::to_string(cells_a) + " cells along " + kAxisNames[a] +
-                           " with size " + std::to_string(cells_a * domain.dx) +
+                           " with size " + numberText(cells_a * domain.dx) +
                            ", or change the sizes");
     }
   }
@@ -309,7 +310,11 @@ Scene parseScene(json document, const std::string& name) {
   parseTime(root.optionalObject("time"), scene.time);
   const std::vector<double> g0 =
       d == 2 ? std::vector<double>{0.0, -9.81} : std::vector<double>{0.0, -9.81, 0.0};
-  scene.gravity = toPoint(root.numbers("gravity", d, g0));
+  const std::vector<double> gravity = root.numbers("gravity", d, g0);
+  for (int a = 0; a < d; ++a)
+    checkRange(param::kGravity, gravity[static_cast<std::size_t>(a)],
+               root.pointerOf("gravity") + "/" + std::to_string(a));
+  scene.gravity = toPoint(gravity);
   scene.surface_tension = root.number(param::kSurfaceTension);
 
   JsonObject phases = root.object("phases");

@@ -39,6 +39,13 @@ struct ParsePath {
   void elementStarts() {
     if (!levels.empty() && levels.back().array) ++levels.back().index;
   }
+  // The pointer of the value being read when the parser fails on it: in an array, the element
+  // after the last one that parsed (the callback never saw it).
+  std::string pointerOfFailingValue() const {
+    ParsePath next = *this;
+    next.elementStarts();
+    return next.pointer();
+  }
 };
 
 // Deeper documents are refused while parsing: copying, comparing, dumping a document and parsing
@@ -86,8 +93,8 @@ json parseText(const std::string& text, const std::string& source) {
     return json::parse(text, callback);
   } catch (const json::parse_error& e) {
     throw SceneError(source, withoutExceptionPrefix(e.what()));
-  } catch (const json::out_of_range& e) {
-    throw SceneError(source + ": " + path.pointer(), withoutExceptionPrefix(e.what()));
+  } catch (const json::out_of_range& e) {  // a number too large for a double
+    throw SceneError(source + ": " + path.pointerOfFailingValue(), withoutExceptionPrefix(e.what()));
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/flow/solve_failure.h"
 #include "core/flow/views_of.h"
 #include "core/sim/simulation.h"
 #include "core/sim/state_bytes.h"
@@ -169,11 +170,9 @@ void Projection<D>::solvePressure(const SimState<D>& state) {
   if (!last_.converged) {
     std::ostringstream msg;
     msg << "frame " << state.frame + 1 << ", stage \"projection\": the pressure solve did not "
-        << "converge (" << last_.iterations << " of at most " << settings.max_iterations
-        << " iterations, relative residual " << last_.relative_residual
-        << " > /method/pressure/tolerance " << settings.tolerance
-        << "); raise /method/pressure/max_iterations if the iterations ran out, else loosen "
-           "/method/pressure/tolerance";
+        << "converge: "
+        << solveFailure(last_.iterations, settings.max_iterations, last_.relative_residual,
+                        settings.tolerance);
     throw NumericalError(msg.str());
   }
 }

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <sstream>
 
+#include "core/flow/solve_failure.h"
 #include "core/flow/views_of.h"
 #include "core/sim/simulation.h"
 
@@ -58,10 +59,9 @@ void Viscosity<D>::run(SimState<D>& state, double dt) {
     if (!solved.converged) {
       std::ostringstream msg;
       msg << "frame " << state.frame + 1 << ", stage \"viscosity\": the solve for velocity "
-          << "component " << kComponentName[a] << " did not converge in " << solved.iterations
-          << " iterations (relative residual " << solved.relative_residual
-          << " > /method/pressure/tolerance " << scene_.method.pressure_tolerance
-          << "); raise /method/pressure/max_iterations";
+          << "component " << kComponentName[a] << " did not converge: "
+          << solveFailure(solved.iterations, settings.max_iterations, solved.relative_residual,
+                          settings.tolerance);
       throw NumericalError(msg.str());
     }
   }

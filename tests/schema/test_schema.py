@@ -153,7 +153,7 @@ BAD_DOCUMENTS = [
     ("unknown_boundary_kind", edit(base_3d, ("/boundary/x-", "wall")), "/boundary/x-: unknown value"),
     ("unknown_phase_kind", edit(base_2d, ("/phases/air/kind", "plasma")),
      "/phases/air/kind: unknown value"),
-    ("density_0", edit(base_2d, ("/phases/air/density", 0)), "/phases/air/density: must be > 0"),
+    ("density_0", edit(base_2d, ("/phases/air/density", 0)), "/phases/air/density: must be within [1e-06, 1e+08]"),
     ("non_portable_name", edit(base_2d, ("/regions/0/name", "my bubble")), "/regions/0/name"),
     ("no_phases", edit(base_2d, ("/phases", {})), "/phases: define at least one phase"),
     ("particles_with_levelset", edit(base_2d, ("/output", {"grids": {"particles": True}}),

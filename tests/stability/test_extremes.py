@@ -89,7 +89,9 @@ class Extremes(unittest.TestCase):
         path = os.path.join(self.tmp, doc["name"] + ".json")
         with open(path, "w") as f:
             json.dump(doc, f)
-        out = os.path.join(self.tmp, "out_" + doc["name"])
+        # One folder per run: a folder holds one scene's run (docs/batch.md "The output folder").
+        self.runs = getattr(self, "runs", 0) + 1
+        out = os.path.join(self.tmp, "out_%s_%d" % (doc["name"], self.runs))
         proc = subprocess.run([BINARY, "run", path, "--out", out, "--backend", "cpu", *extra],
                               capture_output=True, text=True, timeout=600)
         self.assertEqual(proc.returncode, expect, proc.stderr)

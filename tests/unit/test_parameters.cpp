@@ -269,7 +269,7 @@ TEST(TestParameters, ParserResolvesTheTableDefaults) {
 }
 
 // Each bound: the value just outside is rejected at the key's pointer, a closed bound itself
-// is accepted (but for resolutions: one axis alone would give non-cubic cells).
+// is accepted (but for resolutions and sizes: one axis alone would give non-cubic cells).
 TEST(TestParameters, ParserEnforcesTheTableRanges) {
   for (const json& scene : sampleScenes()) {
     const json resolved = parseScene(scene, "t").resolved;
@@ -291,7 +291,8 @@ TEST(TestParameters, ParserEnforcesTheTableRanges) {
         json bad = resolved;
         bad[json::json_pointer(pointer)] = outside;
         EXPECT_EQ(errorPointer(bad), pointer) << "accepted " << outside;
-        if (!b.open && pointer.rfind("/domain/resolution", 0) != 0) {
+        if (!b.open && pointer.rfind("/domain/resolution", 0) != 0 &&
+            pointer.rfind("/domain/size", 0) != 0) {
           json good = resolved;
           if (integer)
             good[json::json_pointer(pointer)] = static_cast<long long>(b.value);

@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <random>
 #include <vector>
 
+#include "core/flow/solve_failure.h"
 #include "cpu/flow/poisson_mgpcg.h"
 #include "tests/support/poisson_problems.h"
 
@@ -559,6 +561,24 @@ TEST(TestPoissonMgpcg, SolverIsReusedAcrossShapes) {
     EXPECT_TRUE(result.converged) << n;
     EXPECT_LE(relativeResidual(problem, b, p), 1.1e-6) << n;
   }
+}
+
+}  // namespace
+}  // namespace bubblesim
+
+namespace bubblesim {
+namespace {
+
+// A solve whose residual is no number blew up: the message says so instead of asking for more
+// iterations (issue #20: "residual -nan, raise max_iterations").
+TEST(TestSolveFailure, ANanResidualIsReportedAsABlowUp) {
+  const std::string nan = solveFailure(3, 200, std::nan(""), 1e-6);
+  EXPECT_NE(nan.find("NaN after 3 iterations"), std::string::npos) << nan;
+  EXPECT_EQ(nan.find("raise"), std::string::npos) << nan;
+  EXPECT_NE(solveFailure(3, 200, INFINITY, 1e-6).find("infinite"), std::string::npos);
+  const std::string slow = solveFailure(200, 200, 3e-5, 1e-6);
+  EXPECT_NE(slow.find("200 of at most 200 iterations"), std::string::npos) << slow;
+  EXPECT_NE(slow.find("raise /method/pressure/max_iterations"), std::string::npos) << slow;
 }
 
 }  // namespace

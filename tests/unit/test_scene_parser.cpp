@@ -191,7 +191,7 @@ TEST(TestSceneParser, HugeResolutionsAreRangeErrors) {
   doc["domain"]["resolution"] = {32, -1e300};
   EXPECT_EQ(errorPointer(doc), "/domain/resolution/1");
   doc["domain"]["resolution"] = 1;
-  doc["domain"]["size"] = {1e-300, 1e300};
+  doc["domain"]["size"] = {1e-9, 1e9};  // the extremes of /domain/size: 1e18 cells along y
   EXPECT_EQ(errorPointer(doc), "/domain/resolution");
   EXPECT_NE(errorText(doc).find("more than 1e9 cells along y"), std::string::npos);
 }

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Failure reports that say what happened (issue #20): a scene whose numbers are physically
+meaningless is rejected by `validate` and `run` with the range, numbers in messages are
+readable, and the JSON pointer of a number too large for a double is that number's.
+
+    /usr/bin/python3 tests/cli/test_messages.py <path/to/bubblesim> [unittest args]
+"""
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import test_cli  # noqa: E402  (the helpers and the tiny scene)
+from test_cli import CliTestCase, tiny  # noqa: E402
+
+
+class Messages(CliTestCase):
+    def test_meaningless_magnitudes_are_rejected_with_their_range(self):
+        cases = [("gravity", [0, 1e300], "/gravity/1"),
+                 ("time/fps", 1e300, "/time/fps"),
+                 ("phases/water/density", 1e-300, "/phases/water/density"),
+                 ("phases/air/viscosity", 1e300, "/phases/air/viscosity"),
+                 ("surface_tension", 1e300, "/surface_tension")]
+        for path, value, pointer in cases:
+            with self.subTest(pointer=pointer):
+                self.assert_scene_fails(tiny(**{path: value}), pointer, "must be within",
+                                        "physical range")
+
+    def test_a_number_too_large_for_a_double_is_pointed_at(self):
+        base = tiny()
+        text = test_cli.json.dumps(base)
+        for key, value, pointer in (("gravity", "[0, 1e999]", "/gravity/1"),
+                                    ("gravity", "[1e999, 0]", "/gravity/0")):
+            with self.subTest(value=value):
+                doc = text.replace('"name": "tiny"', '"%s": %s, "name": "tiny"' % (key, value))
+                path = self.write("overflow.json", doc)
+                self.assert_scene_fails(path, path + ": " + pointer, "number overflow")
+        doc = test_cli.json.dumps(tiny(**{"domain/origin": [0.0, 0.0]}))
+        doc = doc.replace('"origin": [0.0, 0.0]', '"origin": [1e999, 0.0]')
+        path = self.write("origin.json", doc)
+        self.assert_scene_fails(path, path + ": /domain/origin/0", "number overflow")
+
+    def test_numbers_in_messages_are_readable(self):
+        # A region smaller than a cell of a 1e-9 m domain: dx is printed as 6.25e-11.
+        scene = tiny(**{"domain/size": [1e-9, 1e-9],
+                        "regions/0/shape/center": [3e-10, 5e-10],
+                        "regions/0/shape/radius": 1e-12})
+        self.assert_scene_fails(scene, "/regions/0/shape", "dx = 6.25e-11")
+        proc = test_cli.bubblesim("validate", self.write("small.json", scene))
+        self.assertNotIn("0.000000", self.error_line(proc))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit("usage: %s <path/to/bubblesim> [unittest args]" % sys.argv[0])
+    test_cli.BINARY = os.path.abspath(sys.argv.pop(1))
+    for variable in test_cli.SLURM_VARIABLES:
+        os.environ.pop(variable, None)
+    result = unittest.main(exit=False, verbosity=2).result
+    sys.exit(0 if result.wasSuccessful() else 1)
