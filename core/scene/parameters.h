@@ -109,17 +109,19 @@ inline constexpr Parameter kQuality =
         .oneOf(kQualityNames);
 // The physical ranges below (SI units) keep the solve's arithmetic meaningful: a density of
 // 1e-300 or a gravity of 1e300 would run into NaN residuals instead of a message.
+inline constexpr const char kPhysicalRange[] =
+    " (a physical range in SI units; beyond it the solve's numbers lose their meaning)";
 inline constexpr Parameter kSurfaceTension =
     declare("/surface_tension", T::kNumber, "gamma_0, N/m")
         .defaultsTo(0.0)
         .atLeast(0)
         .atMost(1e6)
-        .asInterval(" N/m (a physical range; beyond it the solve's numbers lose their meaning)");
+        .asInterval(kPhysicalRange);
 inline constexpr Parameter kGravity =
     declare("/gravity/*", T::kNumber, "gravity component, m/s^2")
         .atLeast(-1e6)
         .atMost(1e6)
-        .asInterval(" m/s^2 (a physical range; beyond it the solve's numbers lose their meaning)");
+        .asInterval(kPhysicalRange);
 inline constexpr Parameter kRegions =
     declare("/regions", T::kArray, "regions 1, 2, ... (region 0 is the ambient)").defaultsTo("[]");
 
@@ -129,7 +131,7 @@ inline constexpr Parameter kDomainSize =
     declare("/domain/size/*", T::kNumber, "edge length, m")
         .atLeast(1e-9)
         .atMost(1e9)
-        .asInterval(" m (a physical range; beyond it the solve's numbers lose their meaning)");
+        .asInterval(kPhysicalRange);
 // One integer: cells along x (the parser checks each axis's cells against kResolutionPerAxis).
 inline constexpr Parameter kResolution =
     declareInteger("/domain/resolution", "cells along x").atLeast(1);
@@ -142,7 +144,7 @@ inline constexpr Parameter kFps =
         .defaultsTo(24.0)
         .above(0)
         .atMost(1e9)
-        .asInterval(" (a physical range; beyond it the solve's numbers lose their meaning)");
+        .asInterval(kPhysicalRange);
 inline constexpr Parameter kFrames =
     declareInteger("/time/frames", "frames to simulate").defaultsTo(48).atLeast(1);
 // CFL <= 2 keeps particle motion per substep below r_N/2 (docs/method.md §2).
@@ -160,13 +162,13 @@ inline constexpr Parameter kDensity =
     declare("/phases/*/density", T::kNumber, "density, kg/m^3")
         .atLeast(1e-6)
         .atMost(1e8)
-        .asInterval(" kg/m^3 (a physical range; beyond it the solve's numbers lose their meaning)");
+        .asInterval(kPhysicalRange);
 inline constexpr Parameter kViscosity =
     declare("/phases/*/viscosity", T::kNumber, "dynamic viscosity, Pa s; 0 = inviscid")
         .defaultsTo(0.0)
         .atLeast(0)
         .atMost(1e8)
-        .asInterval(" Pa s (a physical range; beyond it the solve's numbers lose their meaning)");
+        .asInterval(kPhysicalRange);
 inline constexpr Parameter kAmbientName =
     declare("/ambient/name", T::kString, "region 0's name").defaultsTo("ambient");
 inline constexpr Parameter kRadius =

@@ -51,10 +51,4 @@ class Messages(CliTestCase):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit("usage: %s <path/to/bubblesim> [unittest args]" % sys.argv[0])
-    test_cli.BINARY = os.path.abspath(sys.argv.pop(1))
-    for variable in test_cli.SLURM_VARIABLES:
-        os.environ.pop(variable, None)
-    result = unittest.main(exit=False, verbosity=2).result
-    sys.exit(0 if result.wasSuccessful() else 1)
+    sys.exit(test_cli.main())
