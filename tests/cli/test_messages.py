@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Failure reports that say what happened (issue #20): a scene whose numbers are physically
 meaningless is rejected by `validate` and `run` with the range, numbers in messages are
-readable, and the JSON pointer of a number too large for a double is that number's.
+readable, the JSON pointer of a number too large for a double is that number's, and a
+checkpoint with garbage sizes is skipped at once.
 
     /usr/bin/python3 tests/cli/test_messages.py <path/to/bubblesim> [unittest args]
 """
 import os
 import sys
+import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -48,6 +50,26 @@ class Messages(CliTestCase):
         self.assert_scene_fails(scene, "/regions/0/shape", "dx = 6.25e-11")
         proc = test_cli.bubblesim("validate", self.write("small.json", scene))
         self.assertNotIn("0.000000", self.error_line(proc))
+
+    def test_a_checkpoint_with_garbage_sizes_is_skipped_at_once(self):
+        # Every size in a checkpoint is checked against the bytes present before anything is
+        # allocated (core/sim/state_bytes.h): a scene-hash length of 2^63 is "truncated".
+        scene = self.write("ck.json", tiny(**{"name": "ck", "time/frames": 3}))
+        out = os.path.join(self.tmp, "out")
+        proc = test_cli.bubblesim("run", scene, "--out", out, "--checkpoint-every", "1",
+                                  "--frames", "1-2")
+        self.assertEqual(proc.returncode, test_cli.OK, proc.stderr)
+        newest = os.path.join(out, "checkpoints", "ckpt.0002.bin")
+        with open(newest, "r+b") as f:
+            f.seek(8)  # after the magic and the format version: the hash's length
+            f.write(b"\xff" * 7 + b"\x7f")
+        started = time.time()
+        proc = test_cli.bubblesim("run", scene, "--out", out, "--resume", timeout=30)
+        self.assertEqual(proc.returncode, test_cli.OK, proc.stderr)
+        self.assertIn("ckpt.0002.bin", proc.stderr)
+        self.assertIn("truncated", proc.stderr)
+        self.assertIn("resuming after frame 1", proc.stdout)
+        self.assertLess(time.time() - started, 20)
 
 
 if __name__ == "__main__":
