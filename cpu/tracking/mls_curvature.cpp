@@ -9,6 +9,8 @@
 // to 1.2e-5 (docs/validation.md). Averaging over 2Δx smooths more on a circle but lets grid-scale
 // waves grow in the static drop (their capillary restoring force is smoothed away). Without a
 // particle within Δx, the closest within the band; without one there, the level-set curvature.
+// Each particle's curvature comes from the fit grid_to_particle made of it this substep where
+// that stage kept it (SimState::particle_curvature, docs/method.md §5), else from a fit here.
 #include <omp.h>
 
 #include <algorithm>

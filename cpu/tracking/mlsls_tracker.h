@@ -6,7 +6,8 @@
 // corrected where needed (normals from their MLS fits, reseed sparse interface cells, remove
 // crowded particles; they are not projected onto the grid's φ_i = 0, see grid_to_particle.cpp). The
 // projection's curvature at x_θ is, per region, the mean of the circle-consistent MLS curvatures
-// of its particles within Δx (mls_curvature.cpp; docs/method.md §5).
+// of its particles within Δx (mls_curvature.cpp; docs/method.md §5), from the same fits that gave
+// the particles their normals.
 #pragma once
 
 #include <functional>
