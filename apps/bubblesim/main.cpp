@@ -7,6 +7,7 @@
 
 #include "apps/bubblesim/commands.h"
 #include "apps/bubblesim/exit_codes.h"
+#include "apps/bubblesim/message_text.h"
 #include "core/io/frame_writer.h"
 #include "core/io/io_error.h"
 #include "core/scene/scene_error.h"
@@ -19,7 +20,7 @@ constexpr const char* kMaxMemoryHelp =
     "Refuse a scene whose host memory estimate exceeds SIZE (bytes, or K/M/G/T, e.g. 8G)";
 
 int fail(int code, const std::string& message) {
-  std::cerr << "bubblesim: error: " << message << "\n";
+  std::cerr << "bubblesim: error: " << bubblesim::readableMessage(message) << "\n";
   return code;
 }
 

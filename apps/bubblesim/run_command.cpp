@@ -13,6 +13,7 @@
 #include "apps/bubblesim/backend.h"
 #include "apps/bubblesim/commands.h"
 #include "apps/bubblesim/exit_codes.h"
+#include "apps/bubblesim/message_text.h"
 #include "apps/bubblesim/output_folder.h"
 #include "apps/bubblesim/progress.h"
 #include "apps/bubblesim/scene_loading.h"
@@ -100,7 +101,7 @@ FrameRange parseFrames(const std::string& text, int scene_frames) {
 }
 
 void warn(const std::string& text) {
-  std::cerr << "bubblesim: warning: " << text << "\n";
+  std::cerr << "bubblesim: warning: " << readableMessage(text) << "\n";
 }
 
 // Where a resumed run continues: after `frame` (0: from the start), from checkpoint `path`.

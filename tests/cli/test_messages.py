@@ -2,7 +2,7 @@
 """Failure reports that say what happened (issue #20): a scene whose numbers are physically
 meaningless is rejected by `validate` and `run` with the range, numbers in messages are
 readable, the JSON pointer of a number too large for a double is that number's, and a
-checkpoint with garbage sizes is skipped at once.
+checkpoint with garbage sizes is skipped at once, and a long path is cut to a readable length.
 
     /usr/bin/python3 tests/cli/test_messages.py <path/to/bubblesim> [unittest args]
 """
@@ -70,6 +70,16 @@ class Messages(CliTestCase):
         self.assertIn("truncated", proc.stderr)
         self.assertIn("resuming after frame 1", proc.stdout)
         self.assertLess(time.time() - started, 20)
+
+    def test_a_long_path_in_a_message_is_cut(self):
+        path = os.path.join(self.tmp, "d" * 240, "s" * 200 + ".json")
+        proc = test_cli.bubblesim("validate", path)
+        self.assertEqual(proc.returncode, test_cli.NO_INPUT, proc.stderr)
+        line = self.error_line(proc)
+        self.assertLess(len(line), 260, line)
+        self.assertIn("...", line)
+        self.assertIn(self.tmp, line)  # the start of the path
+        self.assertIn("sss.json: no such scene file", line)  # and its end
 
 
 if __name__ == "__main__":
