@@ -9,6 +9,15 @@
 
 namespace bubblesim {
 
+// Keeps the values whose flag is true, in order (a per-particle attribute beside a set's keep).
+template <typename T>
+void keepFlagged(std::vector<T>& values, const std::vector<char>& flags) {
+  std::size_t out = 0;
+  for (std::size_t n = 0; n < values.size(); ++n)
+    if (flags[n]) values[out++] = values[n];
+  values.resize(out);
+}
+
 template <int D>
 struct ParticleSet {
   std::vector<Vec<D>> position;
@@ -27,15 +36,8 @@ struct ParticleSet {
   std::size_t bytes() const { return 2 * position.capacity() * sizeof(Vec<D>); }
   // Keeps the particles whose flag is true, in order.
   void keep(const std::vector<char>& flags) {
-    std::size_t out = 0;
-    for (std::size_t n = 0; n < size(); ++n) {
-      if (!flags[n]) continue;
-      position[out] = position[n];
-      normal[out] = normal[n];
-      ++out;
-    }
-    position.resize(out);
-    normal.resize(out);
+    keepFlagged(position, flags);
+    keepFlagged(normal, flags);
   }
 };
 

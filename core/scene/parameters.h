@@ -62,6 +62,12 @@ struct Parameter {
     p.interval = true;
     return p;
   }
+  // [lo, hi] as a physical range in SI units: beyond it the solve's arithmetic loses its meaning
+  // (a density of 1e-300 or a gravity of 1e300 ran into NaN residuals instead of a message).
+  constexpr Parameter physical(double lo, double hi, bool open_below = false) const {
+    return (open_below ? above(lo) : atLeast(lo)).atMost(hi).asInterval(
+        " (a physical range in SI units; beyond it the solve's numbers lose their meaning)");
+  }
   constexpr Parameter withNote(const char* range_note) const {
     Parameter p = *this;
     p.note = range_note;
@@ -107,21 +113,13 @@ inline constexpr Parameter kQuality =
     declare("/quality", T::kString, "preset for the method and time keys left out")
         .defaultsTo("production")
         .oneOf(kQualityNames);
-// The physical ranges below (SI units) keep the solve's arithmetic meaningful: a density of
-// 1e-300 or a gravity of 1e300 would run into NaN residuals instead of a message.
-inline constexpr const char kPhysicalRange[] =
-    " (a physical range in SI units; beyond it the solve's numbers lose their meaning)";
 inline constexpr Parameter kSurfaceTension =
     declare("/surface_tension", T::kNumber, "gamma_0, N/m")
         .defaultsTo(0.0)
-        .atLeast(0)
-        .atMost(1e6)
-        .asInterval(kPhysicalRange);
+        .physical(0, 1e6);
 inline constexpr Parameter kGravity =
     declare("/gravity/*", T::kNumber, "gravity component, m/s^2")
-        .atLeast(-1e6)
-        .atMost(1e6)
-        .asInterval(kPhysicalRange);
+        .physical(-1e6, 1e6);
 inline constexpr Parameter kRegions =
     declare("/regions", T::kArray, "regions 1, 2, ... (region 0 is the ambient)").defaultsTo("[]");
 
@@ -129,9 +127,7 @@ inline constexpr Parameter kRegions =
 // grid).
 inline constexpr Parameter kDomainSize =
     declare("/domain/size/*", T::kNumber, "edge length, m")
-        .atLeast(1e-9)
-        .atMost(1e9)
-        .asInterval(kPhysicalRange);
+        .physical(1e-9, 1e9);
 // One integer: cells along x (the parser checks each axis's cells against kResolutionPerAxis).
 inline constexpr Parameter kResolution =
     declareInteger("/domain/resolution", "cells along x").atLeast(1);
@@ -142,9 +138,7 @@ inline constexpr Parameter kResolutionPerAxis =
 inline constexpr Parameter kFps =
     declare("/time/fps", T::kNumber, "frames per second of simulated time")
         .defaultsTo(24.0)
-        .above(0)
-        .atMost(1e9)
-        .asInterval(kPhysicalRange);
+        .physical(0, 1e9, /*open_below=*/true);
 inline constexpr Parameter kFrames =
     declareInteger("/time/frames", "frames to simulate").defaultsTo(48).atLeast(1);
 // CFL <= 2 keeps particle motion per substep below r_N/2 (docs/method.md §2).
@@ -160,15 +154,11 @@ inline constexpr Parameter kMaxSubsteps =
 // Phases and regions.
 inline constexpr Parameter kDensity =
     declare("/phases/*/density", T::kNumber, "density, kg/m^3")
-        .atLeast(1e-6)
-        .atMost(1e8)
-        .asInterval(kPhysicalRange);
+        .physical(1e-6, 1e8);
 inline constexpr Parameter kViscosity =
     declare("/phases/*/viscosity", T::kNumber, "dynamic viscosity, Pa s; 0 = inviscid")
         .defaultsTo(0.0)
-        .atLeast(0)
-        .atMost(1e8)
-        .asInterval(kPhysicalRange);
+        .physical(0, 1e8);
 inline constexpr Parameter kAmbientName =
     declare("/ambient/name", T::kString, "region 0's name").defaultsTo("ambient");
 inline constexpr Parameter kRadius =

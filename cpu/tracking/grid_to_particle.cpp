@@ -162,12 +162,7 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   }
   const std::size_t crowded = particles.size();
   particles.keep(keep);
-  if (curvature) {
-    std::size_t out = 0;
-    for (std::size_t p = 0; p < keep.size(); ++p)
-      if (keep[p]) (*curvature)[out++] = (*curvature)[p];
-    curvature->resize(out);
-  }
+  if (curvature) keepFlagged(*curvature, keep);
   counts.removed = crowded - particles.size();
   return counts;
 }
