@@ -7,8 +7,9 @@ set_property(CACHE BUBBLESIM_CUDA PROPERTY STRINGS AUTO ON OFF)
 option(BUBBLESIM_TESTS "Build the test suite" ON)
 option(BUBBLESIM_BENCH "Build the benchmarks" OFF)
 option(BUBBLESIM_WERROR "Treat compiler warnings as errors" OFF)
-# A clang build of the scene library and its libFuzzer target only (tools/fuzz.sh configures it).
-option(BUBBLESIM_FUZZ "Build only the scene-parser fuzz target (clang, libFuzzer)" OFF)
+# A clang build of the scene and VDB-inspection libraries and their libFuzzer targets only
+# (tools/fuzz.sh configures it).
+option(BUBBLESIM_FUZZ "Build only the fuzz targets (clang, libFuzzer)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,10 +49,11 @@ if(NOT BUBBLESIM_FUZZ)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   find_package(CLI11 REQUIRED)
-  find_package(TBB REQUIRED)
-  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
-  find_package(OpenVDB REQUIRED)
 endif()
+# OpenVDB (with TBB) also for the fuzz build: the `info` target reads files through it.
+find_package(TBB REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 
 # Warning flags shared by every target of ours.
 add_library(bubblesim_warnings INTERFACE)

@@ -1,4 +1,5 @@
-# core: what a simulation is, free of any backend. OpenVDB stays inside bubblesim_io.
+# core: what a simulation is, free of any backend. OpenVDB stays inside bubblesim_io and
+# bubblesim_vdb_inspect.
 
 file(READ ${PROJECT_SOURCE_DIR}/configs/default.json BUBBLESIM_DEFAULT_SCENE)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/default.json)
@@ -29,6 +30,17 @@ target_compile_definitions(bubblesim_scene PUBLIC JSON_DIAGNOSTICS=1)
 target_link_libraries(bubblesim_scene
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE bubblesim_muparser bubblesim_warnings)
+
+# `bubblesim info FILE.vdb`: the structural walk and the OpenVDB read, on their own so that the
+# fuzz build (tests/fuzz/fuzz_vdb_info.cpp) compiles them without Eigen or OpenMP.
+add_library(bubblesim_vdb_inspect STATIC
+  io/isolated_call.cpp
+  io/vdb_info.cpp
+  io/vdb_structure.cpp)
+target_include_directories(bubblesim_vdb_inspect PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bubblesim_vdb_inspect
+  PUBLIC bubblesim_scene
+  PRIVATE OpenVDB::openvdb bubblesim_warnings)
 if(BUBBLESIM_FUZZ)
   return()
 endif()
@@ -51,15 +63,15 @@ target_link_libraries(bubblesim_core
 
 add_library(bubblesim_io STATIC
   io/atomic_file.cpp
+  io/disk_space.cpp
+  io/space_reserve.cpp
   io/checkpoint.cpp
   io/frame_writer.cpp
   io/particle_points.cpp
   io/run_report.cpp
   io/machine_info.cpp
-  io/process_memory.cpp
-  io/vdb_info.cpp
-  io/vdb_structure.cpp)
+  io/process_memory.cpp)
 target_compile_definitions(bubblesim_io PRIVATE BUBBLESIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bubblesim_io
-  PUBLIC bubblesim_core
+  PUBLIC bubblesim_core bubblesim_vdb_inspect
   PRIVATE OpenVDB::openvdb bubblesim_warnings)

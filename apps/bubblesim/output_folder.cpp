@@ -19,6 +19,7 @@
 #include "apps/bubblesim/commands.h"
 #include "apps/bubblesim/exit_codes.h"
 #include "core/io/checkpoint.h"
+#include "core/io/disk_space.h"
 
 namespace bubblesim {
 namespace {
@@ -98,11 +99,14 @@ FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
                                    {"host", host},
                                    {"started", static_cast<long long>(std::time(nullptr))}};
       const std::string text = lock.dump() + "\n";
-      const bool written = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+      const ssize_t n = write(fd, text.data(), text.size());
+      const int error = n < 0 ? errno : ENOSPC;  // a short write: the disk is full
       close(fd);
-      if (!written) {
+      if (n != static_cast<ssize_t>(text.size())) {
+        const std::string reason = writeFailureReason(path_, error);
         removeFile(path_);
-        throw CommandError{exit_code::kCannotCreate, path_ + ": cannot write the lock file"};
+        throw CommandError{exit_code::kCannotCreate,
+                           path_ + ": cannot write the lock file: " + reason};
       }
       return;
     }

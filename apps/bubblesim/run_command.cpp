@@ -22,6 +22,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/checkpoint.h"
 #include "core/io/frame_writer.h"
+#include "core/io/io_error.h"
 #include "core/io/machine_info.h"
 #include "core/io/process_memory.h"
 #include "core/io/run_report.h"
@@ -309,11 +310,20 @@ class Checkpoints {
   int wall_checkpoints_ = 0;
 };
 
+// report.json's last word on a run that failed; when even that cannot be written (the reserved
+// room did not suffice), stderr says so and the run's own error follows.
+void recordFailure(RunReport& report, const std::string& status) {
+  try {
+    report.writeFinal(status);
+  } catch (const IoError& e) {
+    warn(std::string(e.what()) + "; report.json does not record the failure");
+  }
+}
+
 int stopRun(int frame, const std::string& folder, Checkpoints& checkpoints, RunReport& report) {
   checkpoints.stopped(frame);
-  report.setStatus("stopped by signal " + std::to_string(g_signal.load()) + " after frame " +
-                   std::to_string(frame));
-  report.write();
+  report.writeFinal("stopped by signal " + std::to_string(g_signal.load()) + " after frame " +
+                    std::to_string(frame));
   std::cerr << "bubblesim: stopped by signal " << g_signal.load() << "; frames up to " << frame
             << " are complete in " << folder << "/\n";
   return exit_code::kStopped;
@@ -403,28 +413,18 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
                      resumed.path);
   const int start_frame = resumed.frame;
   Checkpoints checkpoints(folder, scene, options, progress, start_frame);
+  // report.json says "running" from the start, with room for its last word reserved first.
+  report.reserveRoom();
+  report.write();
 
-  for (int f = start_frame + 1; f <= range.last; ++f) {
+  // One frame: advance, write its files, report and checkpoint it.
+  enum class FrameEnd { kDone, kInterrupted, kStopping };
+  const auto run_frame = [&](int f) {
     const auto t0 = std::chrono::steady_clock::now();
-    FrameStats stats;
-    try {
-      stats = sim.advanceFrame(&g_stop);
-    } catch (const std::exception& e) {  // blow-up, CFL violation, a velocity turning NaN, ...
-      report.setStatus("failed in frame " + std::to_string(f) + ": " + e.what());
-      report.write();
-      throw;
-    }
-    if (stats.interrupted) return stopRun(f - 1, folder, checkpoints, report);
+    const FrameStats stats = sim.advanceFrame(&g_stop);
+    if (stats.interrupted) return FrameEnd::kInterrupted;
     FrameRecord record = frameRecord(stats);
-    if (f >= range.first) {
-      try {
-        writeFrameFiles(writer, sim.state(), stats, scene, record);
-      } catch (const std::exception& e) {
-        report.setStatus(std::string("failed: ") + e.what());
-        report.write();
-        throw;
-      }
-    }
+    if (f >= range.first) writeFrameFiles(writer, sim.state(), stats, scene, record);
     recordRegions(sim.state(), record);
     recordMemory(pipeline, device, record);
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -433,10 +433,20 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     progress.frameDone(stats.frame, stats.time, stats.substeps, record.wall_s, record.file);
     const bool stopping = g_stop.load() && f < range.last;
     checkpoints.frameDone(f, sim.saveState(), stopping);
-    if (stopping) return stopRun(f, folder, checkpoints, report);
+    return stopping ? FrameEnd::kStopping : FrameEnd::kDone;
+  };
+  for (int f = start_frame + 1; f <= range.last; ++f) {
+    FrameEnd end = FrameEnd::kDone;
+    try {
+      end = run_frame(f);
+    } catch (const std::exception& e) {  // a blow-up, a CFL violation, a write that failed, ...
+      recordFailure(report, "failed in frame " + std::to_string(f) + ": " + e.what());
+      throw;
+    }
+    if (end == FrameEnd::kInterrupted) return stopRun(f - 1, folder, checkpoints, report);
+    if (end == FrameEnd::kStopping) return stopRun(f, folder, checkpoints, report);
   }
-  report.setStatus("complete");
-  report.write();
+  report.writeFinal("complete");
   progress.message("done: " + std::to_string(range.last - range.first + 1) + " frame(s) in " +
                    folder + "/ (report.json, scene.resolved.json)");
   return exit_code::kOk;

@@ -50,34 +50,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
   put<std::uint64_t>(bytes, fnv1a64(c.payload.data(), c.payload.size()));
   bytes.insert(bytes.end(), c.payload.begin(), c.payload.end());
 
-  const std::string temporary = temporaryPathFor(path);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(path + ": cannot write checkpoint: " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string reason = std::strerror(errno);
-      ::close(fd);
-      std::remove(temporary.c_str());
-      throw IoError(path + ": cannot write checkpoint (disk full?): " + reason);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
-    throw IoError(path + ": cannot write checkpoint: " + reason);
-  }
-  commitTemporary(temporary, path);
-  const auto slash = path.find_last_of('/');
-  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash);
-  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir >= 0) {  // the rename itself durable; best effort
-    ::fsync(dir);
-    ::close(dir);
-  }
+  writeFileAtomically(path, bytes.data(), bytes.size(), Durability::kSynced);
 }
 
 Checkpoint readCheckpoint(const std::string& path) {

@@ -1,5 +1,7 @@
 #include "core/io/frame_writer.h"
 
+#include <cerrno>
+
 #include <array>
 #include <cstdio>
 #include <set>
@@ -9,8 +11,10 @@
 #include <openvdb/tools/SignedFloodFill.h>
 
 #include "core/io/atomic_file.h"
+#include "core/io/disk_space.h"
 #include "core/io/io_error.h"
 #include "core/io/particle_points.h"
+#include "core/io/vdb_structure.h"
 
 #ifndef BUBBLESIM_VERSION
 #define BUBBLESIM_VERSION "0.0.0"
@@ -140,10 +144,15 @@ class GridCount {
 std::string writeVerifiedTemporary(const std::string& path, const openvdb::GridPtrVec& grids,
                                    const openvdb::MetaMap& meta) {
   const std::string temporary = temporaryPathFor(path);
+  int write_error = 0;
   try {
     openvdb::io::File file(temporary);
+    errno = 0;
     file.write(grids, meta);
+    write_error = errno;  // io::File::write drops its stream's state; errno outlives it
     file.close();
+    // A write cut short leaves sizes OpenVDB would trust on the read-back: walk them first.
+    checkVdbStructure(temporary);
     openvdb::io::File check(temporary);
     check.open();
     std::set<std::string> found;
@@ -154,8 +163,9 @@ std::string writeVerifiedTemporary(const std::string& path, const openvdb::GridP
     }
     check.close();
   } catch (const std::exception& e) {
+    const std::string full = diskFullReason(temporary, write_error);  // before the space is freed
     std::remove(temporary.c_str());
-    throw IoError(path + ": writing the frame failed: " + e.what());
+    throw IoError(path + ": writing the frame failed: " + (full.empty() ? e.what() : full));
   }
   return temporary;
 }

@@ -1,6 +1,10 @@
 #include "core/io/run_report.h"
 
+#include <cerrno>
+
 #include "core/io/atomic_file.h"
+#include "core/io/disk_space.h"
+#include "core/io/io_error.h"
 
 namespace bubblesim {
 
@@ -69,7 +73,30 @@ nlohmann::json RunReport::toJson() const {
           {"output", output}};
 }
 
-void RunReport::write() const {
+namespace {
+
+// More than a frame row and a failure message add to the report.
+constexpr std::uint64_t kReportGrowthMargin = 64 * 1024;
+
+}  // namespace
+
+void RunReport::reserveRoom() {
+  reserve_ = std::make_unique<SpaceReserve>(parentFolder(path_));
+  if (!reserve_->ensure(toJson().dump(2).size() + kReportGrowthMargin)) {
+    reserve_->release();
+    throw IoError(path_ + ": cannot start the run: " + diskFullReason(path_, ENOSPC));
+  }
+}
+
+void RunReport::write() {
+  const std::string text = toJson().dump(2) + "\n";
+  writeFileAtomically(path_, text);
+  if (reserve_) reserve_->ensure(text.size() + kReportGrowthMargin);
+}
+
+void RunReport::writeFinal(const std::string& status) {
+  status_ = status;
+  if (reserve_) reserve_->release();
   writeFileAtomically(path_, toJson().dump(2) + "\n");
 }
 

@@ -2,15 +2,19 @@
 // wall seconds, substeps, binding dt limit, seconds per stage, region volumes, memory, file and
 // its bytes)
 // and the output size (estimated and actual bytes per frame). Rewritten
-// atomically after every frame so a reader always sees a complete document.
+// atomically after every frame so a reader always sees a complete document; room for the last
+// rewrite is reserved, so that a full disk does not leave it saying "running".
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "core/io/space_reserve.h"
 
 namespace bubblesim {
 
@@ -57,11 +61,19 @@ class RunReport {
   // Resuming: the frame rows of an earlier report.json (its "frames" array) up to `last_frame`;
   // later rows are dropped (those frames are simulated again). Returns how many were kept.
   int restoreFrames(const nlohmann::json& frames, int last_frame);
-  void setStatus(const std::string& status) { status_ = status; }
   // The frame size `validate` estimates (estimateFrameSize), beside the sizes written.
   void setEstimatedFrameBytes(std::uint64_t bytes) { estimated_frame_bytes_ = bytes; }
   nlohmann::json toJson() const;
-  void write() const;  // throws IoError
+  // Before the first write: reserves room on the folder's file system for the report's last word
+  // (SpaceReserve: the report's size plus a margin). Throws IoError, naming the full disk, when
+  // there is not even that much free: a run that could not report its end does not start.
+  void reserveRoom();
+  // Rewrites report.json (throws IoError) and grows the reserved room with it, as far as the
+  // file system allows.
+  void write();
+  // The run's last word: sets the status, gives up the reserved room and writes, so that a run
+  // stopped by a full disk still says so in report.json. Throws IoError.
+  void writeFinal(const std::string& status);
 
  private:
   std::string path_;
@@ -70,6 +82,7 @@ class RunReport {
   nlohmann::json frames_ = nlohmann::json::array();
   std::string status_ = "running";
   std::uint64_t estimated_frame_bytes_ = 0;
+  std::unique_ptr<SpaceReserve> reserve_;
 };
 
 }  // namespace bubblesim

@@ -2,33 +2,45 @@
 
 #include <sys/stat.h>
 
+#include <sstream>
+
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointCount.h>
 #include <openvdb/points/PointDataGrid.h>
 
 #include "core/io/io_error.h"
+#include "core/io/isolated_call.h"
 #include "core/io/vdb_structure.h"
 #include "core/scene/scene_source.h"
 
 namespace bubblesim {
 namespace {
 
+// The reader's limits. A frame expands to a few times its size in memory (blosc/zip); the fixed
+// part covers the libraries and thread stacks. OpenVDB reads well over 100 MB per CPU second;
+// a damaged count (2^31 root tiles) makes it loop on a failed stream for minutes instead.
+constexpr std::uint64_t kReaderBaseMemory = std::uint64_t{8} << 30;
+constexpr std::uint64_t kReaderMemoryPerFileByte = 64;
+constexpr std::uint64_t kReaderBytesPerCpuSecond = std::uint64_t{4} << 20;
+// A metadata value or a library message is quoted up to this many characters.
+constexpr std::size_t kLongestQuote = 200;
+
+std::string quoted(const std::string& text) {
+  if (text.size() <= kLongestQuote) return text;
+  return text.substr(0, kLongestQuote) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
 void printMeta(const openvdb::MetaMap& meta, const std::string& indent, std::ostream& out) {
   for (auto it = meta.beginMeta(); it != meta.endMeta(); ++it) {
     if (it->first.rfind("file_", 0) == 0) continue;  // OpenVDB bookkeeping
-    out << indent << it->first << " = " << it->second->str() << "\n";
+    out << indent << quoted(it->first) << " = " << quoted(it->second->str()) << "\n";
   }
 }
 
-}  // namespace
-
-void describeVdbFile(const std::string& path, std::ostream& out) {
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": no such file");
-  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a VDB file");
-  checkVdbStructure(path);  // before OpenVDB sizes anything from the file's bytes
-  openvdb::initialize();
-  try {
+// OpenVDB's read of the whole file; runs in the isolated reader process.
+std::string describeWithOpenVdb(const std::string& path) {
+  std::ostringstream out;
+  {
     openvdb::io::File file(path);
     file.open();
     out << path << "\n  file metadata:\n";
@@ -59,8 +71,39 @@ void describeVdbFile(const std::string& path, std::ostream& out) {
       printMeta(*g, "    ", out);
     }
     file.close();
-  } catch (const openvdb::Exception& e) {
-    throw IoError(path + ": not a readable OpenVDB file (" + e.what() + ")");
+  }
+  return out.str();
+}
+
+}  // namespace
+
+void describeVdbFile(const std::string& path, std::ostream& out) {
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": no such file");
+  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a VDB file");
+  checkVdbStructure(path);  // before OpenVDB sizes anything from the file's bytes
+  // OpenVDB trusts the sizes inside a grid's data (a damaged one overflows its buffers), so it
+  // reads in a process of its own with bounded memory and CPU time.
+  openvdb::initialize();  // once, before the fork: the reader process inherits the registry
+  IsolationLimits limits;
+  limits.memory_bytes =
+      kReaderBaseMemory + kReaderMemoryPerFileByte * static_cast<std::uint64_t>(info.st_size);
+  limits.cpu_seconds =
+      1 + static_cast<unsigned>(static_cast<std::uint64_t>(info.st_size) / kReaderBytesPerCpuSecond);
+  const IsolatedOutcome read = runIsolated([&path] { return describeWithOpenVdb(path); }, limits);
+  const std::string refused = path + ": not a readable OpenVDB file (";
+  switch (read.kind) {
+    case IsolatedOutcome::Kind::kReturned: out << read.text; return;
+    case IsolatedOutcome::Kind::kThrew: throw IoError(refused + quoted(read.text) + ")");
+    case IsolatedOutcome::Kind::kOutOfMemory:
+      throw IoError(refused + "reading it needs more than " +
+                    std::to_string(limits.memory_bytes >> 20) + " MiB: damaged sizes)");
+    case IsolatedOutcome::Kind::kTooSlow:
+      throw IoError(refused + "reading it took more than " + std::to_string(limits.cpu_seconds) +
+                    " s of CPU time: damaged counts)");
+    case IsolatedOutcome::Kind::kCrashed:
+      throw IoError(refused + "OpenVDB crashed reading its grid data, " + read.text +
+                    ": damaged or truncated)");
   }
 }
 

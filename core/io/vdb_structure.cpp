@@ -23,11 +23,17 @@ class BoundedReader {
   BoundedReader(const std::string& path) : in_(path, std::ios::binary) {
     in_.seekg(0, std::ios::end);
     size_ = static_cast<std::uint64_t>(in_.tellg());
+    end_ = size_;
     in_.seekg(0);
   }
   bool opened() const { return static_cast<bool>(in_); }
   std::uint64_t size() const { return size_; }
   std::uint64_t position() const { return position_; }
+  // Reads past `end` (at most the file's size) fail from now on: a part of the file that must
+  // stay within its own bytes.
+  void setEnd(std::uint64_t end) { end_ = end < size_ ? end : size_; }
+  // The bytes left before the end.
+  std::uint64_t left() const { return end_ > position_ ? end_ - position_ : 0; }
 
   template <class T>
   T value(const char* what) {
@@ -53,10 +59,10 @@ class BoundedReader {
   }
   // Throws unless `count` more bytes lie within the file.
   void require(std::uint64_t count, const char* what) const {
-    if (count > size_ - position_)
+    if (count > left())
       fail(std::string(what) + " at byte " + std::to_string(position_) + " needs " +
-           std::to_string(count) + " bytes, the file has " + std::to_string(size_ - position_) +
-           " left: truncated or damaged");
+           std::to_string(count) + " bytes, " + (end_ < size_ ? "its part" : "the file") +
+           " has " + std::to_string(left()) + " left: truncated or damaged");
   }
   [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error(why); }
 
@@ -70,14 +76,16 @@ class BoundedReader {
 
   std::ifstream in_;
   std::uint64_t size_ = 0;
+  std::uint64_t end_ = 0;
   std::uint64_t position_ = 0;
 };
 
-// The file metadata (MetaMap): a count, then per entry its name, type name and sized value.
+// A metadata map (the file's, or a grid's): a count, then per entry its name, type name and
+// sized value.
 void walkMetadata(BoundedReader& r) {
   const std::uint32_t count = r.value<std::uint32_t>("the metadata count");
   // Every entry takes at least three 4-byte lengths.
-  if (count > (r.size() - r.position()) / 12)
+  if (count > r.left() / 12)
     r.fail("a metadata count of " + std::to_string(count) + " does not fit in the file");
   for (std::uint32_t m = 0; m < count; ++m) {
     r.string("a metadata name");
@@ -86,11 +94,24 @@ void walkMetadata(BoundedReader& r) {
   }
 }
 
+// The start of a grid's own bytes, which must lie before its data blocks: the compression flags,
+// the grid's metadata map and its transform's type name (OpenVDB reads every string by a length
+// it trusts, up to 4 GiB). The topology and data blocks after them are OpenVDB's to read.
+void walkGridHeader(BoundedReader& r, std::uint64_t grid_pos, std::uint64_t block_pos) {
+  r.seek(grid_pos);
+  r.setEnd(block_pos);
+  r.value<std::uint32_t>("a grid's compression flags");
+  walkMetadata(r);
+  r.string("a grid's transform type");
+  r.setEnd(r.size());
+}
+
 // The grid descriptors: name, type, instance parent and the grid's three offsets, which must be
-// ordered and within the file; the walk follows each grid's end offset to the next descriptor.
+// ordered and within the file; each grid's header is walked, then its end offset followed to
+// the next descriptor.
 void walkGrids(BoundedReader& r, std::uint32_t version) {
   const std::int32_t count = r.value<std::int32_t>("the grid count");
-  if (count < 0 || static_cast<std::uint64_t>(count) > (r.size() - r.position()) / 32)
+  if (count < 0 || static_cast<std::uint64_t>(count) > r.left() / 32)
     r.fail("a grid count of " + std::to_string(count) + " does not fit in the file");
   for (std::int32_t g = 0; g < count; ++g) {
     const std::string name = r.string("a grid name");
@@ -105,6 +126,7 @@ void walkGrids(BoundedReader& r, std::uint32_t version) {
       r.fail("grid \"" + name.substr(0, 64) + "\" claims bytes " + std::to_string(grid_pos) +
              " to " + std::to_string(end_pos) + " of a file of " + std::to_string(r.size()) +
              ": truncated or damaged");
+    walkGridHeader(r, static_cast<std::uint64_t>(grid_pos), static_cast<std::uint64_t>(block_pos));
     r.seek(static_cast<std::uint64_t>(end_pos));
   }
 }

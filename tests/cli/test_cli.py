@@ -448,6 +448,23 @@ class BadInvocations(CliTestCase):
                 self.assertEqual(len(proc.stderr.strip().splitlines()), 1, proc.stderr)
                 self.assertLess(len(proc.stderr), 400, proc.stderr)
 
+    def test_info_refuses_what_the_fuzzer_found(self):
+        """Damaged frames that crashed OpenVDB (a heap overflow), made it loop for a minute or
+        size a 1.6 GB string (tests/fuzz/vdb_findings/README.md): one line, exit 74, seconds."""
+        findings = os.path.join(REPO, "tests", "fuzz", "vdb_findings")
+        names = sorted(f for f in os.listdir(findings) if f.endswith(".vdb"))
+        self.assertEqual(len(names), 3, names)
+        for name in names:
+            with self.subTest(file=name):
+                path = os.path.join(findings, name)
+                start = time.monotonic()
+                proc = bubblesim("info", path, timeout=30)
+                self.assertLess(time.monotonic() - start, 10.0)
+                self.assertEqual(proc.returncode, IO_ERROR, proc.stdout + proc.stderr)
+                self.assert_where(proc, path, "not a readable OpenVDB file")
+                self.assertEqual(proc.stdout, "")
+                self.assertEqual(len(proc.stderr.strip().splitlines()), 1, proc.stderr)
+
     def test_usage_errors_are_cli11_codes(self):
         scene = self.write("tiny.json", TINY)
         for args in ([], ["frobnicate"], ["run", scene, "--backend", "gpu"],

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <filesystem>
 #include <fstream>
 
 #include "core/io/atomic_file.h"
@@ -22,13 +23,18 @@ TEST(TestRunReport, RewritesACompleteDocumentPerFrame) {
   r.regions = {{0, "air", "gas", 0.75, {0.5, 0.8}, {0.0, 0.0}, 0.0},
                {1, "bath", "liquid", 0.25, {0.5, 0.1}, {0.0, 0.1}, 2.0}};
   r.file = folder + "/frame.0001.vdb";
+  report.reserveRoom();
   report.addFrame(r);
   report.write();
+  // Room for the last rewrite is held beside the report until the final write.
+  const std::string reserve = folder + "/" + SpaceReserve::fileName();
+  ASSERT_TRUE(std::filesystem::exists(reserve));
+  EXPECT_GE(std::filesystem::file_size(reserve), std::filesystem::file_size(folder + "/report.json"));
   r.frame = 2;
   r.file.clear();
   report.addFrame(r);
-  report.setStatus("complete");
-  report.write();
+  report.writeFinal("complete");
+  EXPECT_FALSE(std::filesystem::exists(reserve));
 
   std::ifstream in(folder + "/report.json");
   const nlohmann::json doc = nlohmann::json::parse(in);
