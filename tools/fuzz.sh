@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes each target for SECONDS seconds (default 60) with libFuzzer: configures a clang build in
 # build-fuzz/ (tests/fuzz, BUBBLESIM_FUZZ=ON), seeds a temporary corpus and fails on any crash,
-# leak, sanitizer report, allocation over 2 GiB, input slower than 5 s or harness finding
-# (docs/reliability.md). The targets:
+# leak, sanitizer report, allocation over 2 GiB, input slower than 5 s (vdb_info: 10 s) or
+# harness finding (docs/reliability.md). The targets:
 #   scene_parser  the scene text with --set/--vary lines; seeds: configs/, tests/fuzz/seeds/
 #   vdb_info      `bubblesim info` on any bytes; seeds: tests/fuzz/vdb_seeds/ (frames we write)
 #                 and tests/fuzz/vdb_findings/ (what it found)
@@ -36,7 +36,15 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=
 build_targets=()
 for target in $targets; do build_targets+=(--target "fuzz_$target"); done
 cmake --build build-fuzz -j "${FUZZ_JOBS:-$(nproc)}" "${build_targets[@]}"
-timeout_s=5
+
+# Seconds an input may take. vdb_info's reader process stops at 1 s of CPU time (2 s hard) plus
+# the time to fork an ASan process; on a loaded 2-core machine that reaches 5 s of wall time.
+timeout_for() {
+  case $1 in
+    vdb_info) echo 10 ;;
+    *) echo 5 ;;
+  esac
+}
 
 seed_folders() {
   case $1 in
@@ -46,11 +54,22 @@ seed_folders() {
   esac
 }
 
+# vdb_info reads through OpenVDB in a child process (core/io/isolated_call.h), where the memory
+# limit of ordinary builds does not apply under ASan: allocations over 1 GiB fail there instead
+# (the parent's malloc limit stays above that), and OpenVDB's leaks on a damaged file are
+# suppressed (tests/fuzz/lsan_openvdb.supp). The same environment for a fuzzing run and a re-run.
+run_fuzzer() {
+  ASAN_OPTIONS=max_allocation_size_mb=1024:allocator_may_return_null=1 \
+    LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_openvdb.supp:print_suppressions=0 "$@"
+}
+
 # fuzz_one TARGET [libFuzzer flags...]: returns 1 on a finding.
 fuzz_one() {
   local target=$1
   shift
   local fuzzer=./build-fuzz/fuzz_$target
+  local timeout_s
+  timeout_s=$(timeout_for "$target")
   local work
   work=$(mktemp -d "${TMPDIR:-/tmp}/bubblesim-fuzz.XXXXXX")
   mkdir -p "$work/corpus" "$work/artifacts"
@@ -63,6 +82,7 @@ fuzz_one() {
   echo "fuzz $target: $n seed files, ${seconds} s"
 
   local start=$SECONDS executions=0 segments=0 stalls=0 failed=0 left code runs real artifact name
+  local findings
   : >"$work/log"
   while true; do
     left=$((seconds - (SECONDS - start)))
@@ -71,15 +91,9 @@ fuzz_one() {
     mkdir -p "$work/segment"
     rm -f "$work/segment"/*
     # -rss_limit_mb (and with it -malloc_limit_mb): a memory blow-up is a finding too.
-    # vdb_info reads through OpenVDB in a child process (core/io/isolated_call.h), where the
-    # memory limit of ordinary builds does not apply under ASan: allocations over 1 GiB fail
-    # there instead (and the parent's malloc limit stays above that), and OpenVDB's leaks on
-    # a damaged file are suppressed (tests/fuzz/lsan_openvdb.supp).
     set +e
-    ASAN_OPTIONS=max_allocation_size_mb=1024:allocator_may_return_null=1 \
-      LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_openvdb.supp:print_suppressions=0 \
-      "$fuzzer" "$work/corpus" -max_total_time="$left" -timeout="$timeout_s" -rss_limit_mb=2048 \
-      -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    run_fuzzer "$fuzzer" "$work/corpus" -max_total_time="$left" -timeout="$timeout_s" \
+      -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
       -artifact_prefix="$work/segment/" "$@" >"$work/segment.log" 2>&1
     code=$?
     set -e
@@ -87,13 +101,16 @@ fuzz_one() {
     grep -E '^(INFO: seed corpus|Done|stat::number_of_executed_units)' "$work/segment.log" || true
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/segment.log" | tail -n 1)
     executions=$((executions + ${runs:-0}))
-    ((code == 0)) && [[ -z $(ls -A "$work/segment") ]] && break
+    ((code == 0)) && break  # the time is up (slow-unit-* notes may lie beside it)
     # Only timeouts that do not reproduce on their own are stalls; anything else is a finding.
     real=0
     for artifact in "$work/segment"/*; do
       name=$(basename "$artifact")
+      # slow-unit-*: libFuzzer's note of an input slower than -report_slow_units, not a finding.
+      [[ $name == slow-unit-* ]] && continue
       cp "$artifact" "$work/artifacts/"
-      if [[ $name == timeout-* ]] && "$fuzzer" -timeout="$timeout_s" "$artifact" >/dev/null 2>&1; then
+      if [[ $name == timeout-* ]] && run_fuzzer "$fuzzer" -timeout="$timeout_s" "$artifact" \
+        >/dev/null 2>&1; then
         echo "fuzz $target: $name did not reproduce on its own (the machine stalled); resuming" >&2
         rm "$work/artifacts/$name"
         stalls=$((stalls + 1))
@@ -101,7 +118,8 @@ fuzz_one() {
         real=1
       fi
     done
-    if ((real || $(ls -A "$work/segment" | wc -l) == 0)); then
+    findings=$(ls "$work/segment" | grep -vc '^slow-unit-' || true)
+    if ((real || findings == 0)); then
       failed=1
       break
     fi
