@@ -35,7 +35,8 @@ gtest_discover_tests(bubblesim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEO
 # Small variants of the validation cases (docs/references.md); full sizes run in tools/ studies.
 add_executable(bubblesim_validation_tests
   validation/test_static_bubble.cpp
-  validation/test_curvature_circle.cpp)
+  validation/test_curvature_circle.cpp
+  validation/test_spray_and_volume.cpp)
 target_link_libraries(bubblesim_validation_tests PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_core
                                                          GTest::gtest_main bubblesim_warnings)
 target_compile_definitions(bubblesim_validation_tests PRIVATE

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 tools/study_extremes.py build/bubblesim [--trackers mlsls,levelset]
         [--seeds 1,2,3,4] [--variants ratio_1e4,radius_1.5,swirl_cfl_2,touching]
-        [--label TEXT] [--out docs/validation]
+        [--label TEXT] [--out docs/validation] [--set POINTER=VALUE ...]
 
 The scenes are those of tools/study_accuracy_speed.py's extremes case (the CI scenes of
 tests/stability/test_extremes.py at 48², 12 frames): a bubble at density ratio 1e4 that splits,
@@ -28,7 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VARIANTS = "ratio_1e4,radius_1.5,swirl_cfl_2,touching"
 
 
-def drift(binary, tracker, variant, seed, max_seconds):
+def drift(binary, tracker, variant, seed, max_seconds, overrides=()):
     run = {"case": "extremes", "tracker": tracker, "resolution": 48, "variant": variant}
     doc = study_accuracy_speed.extremes_scene(run)
     doc["method"]["tracker"] = tracker
@@ -40,7 +40,8 @@ def drift(binary, tracker, variant, seed, max_seconds):
             json.dump(doc, f)
         out = os.path.join(tmp, "out")
         failure, _ = study_common.timed_run(
-            [binary, "run", path, "--out", out, "--backend", "cpu", "--threads", "1"], max_seconds)
+            [binary, "run", path, "--out", out, "--backend", "cpu", "--threads", "1",
+             *[a for o in overrides for a in ("--set", o)]], max_seconds)
         if failure:
             return None, failure
         with open(os.path.join(out, "report.json")) as f:
@@ -56,6 +57,9 @@ def main():
     parser.add_argument("--label", default="", help="what the binary is (a commit), for the table")
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "validation"))
     parser.add_argument("--max-seconds", type=float, default=600)
+    parser.add_argument("--set", action="append", default=[], metavar="POINTER=VALUE",
+                        help="a scene override for every run (repeatable), e.g. "
+                             "/method/mlsls/volume_correction=true")
     args = parser.parse_args()
     seeds = [int(s) for s in args.seeds.split(",")]
     rows = []
@@ -63,7 +67,8 @@ def main():
         for variant in args.variants.split(","):
             drifts = []
             for seed in seeds:
-                value, failure = drift(args.binary, tracker, variant, seed, args.max_seconds)
+                value, failure = drift(args.binary, tracker, variant, seed, args.max_seconds,
+                                       args.set)
                 if failure:
                     print(f"{tracker} {variant} seed {seed}: {failure}", file=sys.stderr)
                     continue

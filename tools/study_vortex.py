@@ -19,7 +19,7 @@ and .png.
 
 usage: study_vortex.py BUBBLESIM [--trackers levelset,mlsls] [--resolutions 64,128,256]
                        [--periods 8,2] [--out docs/validation] [--threads N] [--machine TEXT]
-                       [--max-seconds S]
+                       [--max-seconds S] [--set POINTER=VALUE ...]
 """
 import argparse
 import csv
@@ -90,7 +90,7 @@ def stage_share(report, stage):
     return sum(r["stages"].get(stage, 0.0) for r in report["frames"]) / total if total else 0.0
 
 
-def run_case(binary, tracker, period, cells, out_dir, threads, max_seconds):
+def run_case(binary, tracker, period, cells, out_dir, threads, max_seconds, overrides=()):
     frames = max(1, round(FRAMES_PER_SECOND * period))
     fps = frames / period
     ux, uy = velocity(period)
@@ -100,7 +100,8 @@ def run_case(binary, tracker, period, cells, out_dir, threads, max_seconds):
                "--set", f"/method/tracker={tracker}", "--set", f"/domain/resolution={cells}",
                "--set", f"/time/frames={frames}", "--set", f"/time/fps={fps!r}",
                "--set", f"/time/max_substeps={max_substeps}",
-               "--set", f"/velocity/prescribed/x={ux}", "--set", f"/velocity/prescribed/y={uy}"]
+               "--set", f"/velocity/prescribed/x={ux}", "--set", f"/velocity/prescribed/y={uy}",
+               *[a for o in overrides for a in ("--set", o)]]
     if threads:
         command += ["--threads", str(threads)]
     start = time.monotonic()
@@ -246,6 +247,8 @@ def main():
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "validation"))
     parser.add_argument("--threads", type=int)
     parser.add_argument("--machine", help="machine named in the markdown (default: detected)")
+    parser.add_argument("--set", action="append", default=[], metavar="POINTER=VALUE",
+                        help="a scene override for every run (repeatable)")
     parser.add_argument("--max-seconds", type=float, default=600,
                         help="a run longer than this is stopped and reported as skipped")
     args = parser.parse_args()
@@ -257,7 +260,7 @@ def main():
             for cells in [int(c) for c in args.resolutions.split(",")]:
                 with tempfile.TemporaryDirectory(prefix="vortex_") as tmp:
                     r = run_case(args.binary, tracker, period, cells, tmp, args.threads,
-                                 args.max_seconds)
+                                 args.max_seconds, args.set)
                 r.update({"tracker": tracker, "period": period, "cells": cells})
                 results.append(r)
                 print(f"{tracker} T={period:g} {cells}^2: {r['status']}"

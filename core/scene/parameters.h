@@ -220,6 +220,20 @@ inline constexpr Parameter kRemovalRadius =
         .above(0)
         .below(1)
         .asInterval(" cells (default: half the seeding spacing)");
+// Spray and contacts (docs/method.md §4), opt-in: a particle with fewer same-facing neighbours
+// within r_MLS than this is removed before reseeding; its fit is degenerate and claims cells of
+// debris (6 is what the extremes study measured).
+inline constexpr Parameter kMinNeighbours =
+    declareInteger("/method/mlsls/min_neighbours", "same-facing neighbours a particle needs")
+        .defaultsTo(0.0)
+        .atLeast(0)
+        .atMost(64);
+// Opt-in: each region's particles move along their normals to hold its volume at V0
+// (docs/method.md §4).
+inline constexpr Parameter kVolumeCorrection =
+    declare("/method/mlsls/volume_correction", T::kBoolean,
+            "particles moved along their normals to the region's rest volume")
+        .defaultsTo(0.0);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -267,6 +281,8 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kParticlesPerCell,
     &param::kMlsRadius,
     &param::kRemovalRadius,
+    &param::kMinNeighbours,
+    &param::kVolumeCorrection,
     &param::kPressureTolerance,
     &param::kPressureMaxIterations,
 };

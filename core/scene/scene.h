@@ -103,6 +103,8 @@ struct MethodSpec {
   int particles_per_cell = defaultParticlesPerCell(3);
   double mls_radius = param::kMlsRadius.number;
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(3), 3);
+  int min_neighbours = static_cast<int>(param::kMinNeighbours.number);  // spray rule
+  bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles to V0
 };
 
 struct Scene {

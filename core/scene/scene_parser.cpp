@@ -247,6 +247,8 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   m.mls_radius = mls.number(param::kMlsRadius);
   m.removal_radius =
       mls.number(param::kRemovalRadius, defaultRemovalRadius(m.particles_per_cell, dimension));
+  m.min_neighbours = mls.integer(param::kMinNeighbours);
+  m.volume_correction = mls.boolean(param::kVolumeCorrection);
   mls.rejectUnknownKeys();
   JsonObject p = o.optionalObject("pressure");
   m.pressure_tolerance = p.number(param::kPressureTolerance);

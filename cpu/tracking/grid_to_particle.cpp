@@ -18,6 +18,16 @@
 //   kept only inside the cell they were drawn for. The old particles stay: deleting them, as the
 //   paper does, erased one side of every filament thinner than a cell (the seeds all landed on
 //   the side of the nearest old particle).
+// - spray (not in the paper): before anything else, a particle with fewer than min_neighbours
+//   same-facing neighbours within r_MLS is removed. Its fit is degenerate (clamped, degree 0)
+//   and claims a shell of cells around it through the closest-particle sign, and reseeding
+//   projected new particles onto it: the debris of bubbles broken below the grid's resolution
+//   grew touching bubbles by tens of percent (docs/validation.md, extremes).
+// - volume correction (not in the paper): after the correction, each non-ambient region's
+//   particles move along their normals by δ = (V − V0)/A, at most Δx/4, with V the region's
+//   volume by the one-cell Heaviside ramp of φ_i and A = dV/dφ of that measure (the ramp cells
+//   times Δx^(d−1)). The record itself returns to the rest volume; Kim et al.'s divergence source
+//   (the projection) only slows a drift that the next rebuild from the particles restores.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -64,6 +74,52 @@ void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins
 // turned the normals further (a violent swirl), the stage fits again.
 constexpr double kSharedFitCosine = 0.9999;
 
+// Spray rule (see above): removes the particles with fewer than `min_neighbours` same-facing
+// neighbours within r_MLS; returns how many.
+template <int D>
+std::size_t removeIsolatedParticles(const Grid<D>& grid, const MlslsSettings& settings,
+                                    ParticleSet<D>& particles) {
+  if (settings.min_neighbours <= 0 || particles.size() == 0) return 0;
+  const NeighbourGrid<D> bins(grid, particles.position);
+  const double radius = settings.mls_radius * grid.dx();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
+  std::vector<char> keep(particles.size(), 1);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::size_t p = static_cast<std::size_t>(i);
+    int same_facing = 0;
+    bins.forEachWithin(particles.position[p], radius, [&](std::uint32_t q, double) {
+      if (q != p && particles.normal[q].dot(particles.normal[p]) > 0.0) ++same_facing;
+    });
+    keep[p] = same_facing >= settings.min_neighbours ? 1 : 0;
+  }
+  const std::size_t before = particles.size();
+  particles.keep(keep);
+  return before - particles.size();
+}
+
+// Volume correction (see above): moves region `id`'s particles along their normals towards the
+// rest volume; returns the shift δ in cells (positive: inwards).
+template <int D>
+double correctRegionVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid, double rest_volume,
+                           ParticleSet<D>& particles) {
+  const double dx = grid.dx();
+  if (!(rest_volume > 0.0) || particles.size() == 0) return 0.0;
+  double weight = 0.0, ramp_cells = 0.0;
+  phi.forEachCell([&](const Index<D>& c) {
+    const double h = std::clamp(0.5 - static_cast<double>(phi.value(c)) / dx, 0.0, 1.0);
+    weight += h;
+    if (h > 0.0 && h < 1.0) ramp_cells += 1.0;
+  });
+  if (ramp_cells == 0.0) return 0.0;
+  const double cell = std::pow(dx, D);
+  const double area = ramp_cells * cell / dx;  // dV/dφ of the ramp measure
+  const double shift = std::clamp((weight * cell - rest_volume) / area, -0.25 * dx, 0.25 * dx);
+  for (std::size_t p = 0; p < particles.size(); ++p)
+    particles.position[p] -= shift * particles.normal[p];
+  return shift / dx;
+}
+
 }  // namespace
 
 template <int D>
@@ -72,6 +128,7 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
                                   ParticleSet<D>& particles, std::vector<double>* curvature) {
   CorrectionCounts counts;
   const double dx = grid.dx();
+  counts.spray_removed = removeIsolatedParticles(grid, settings, particles);
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
   // Positions stay where advection put them; normals come from each particle's own MLS fit
   // (the predicted normal of the advection only builds the fit's frame), and so, when asked,
@@ -179,10 +236,20 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
         fit_curvatures_ ? &state.particle_curvature[id] : nullptr);
     total.reseeded_cells += c.reseeded_cells;
     total.removed += c.removed;
+    total.spray_removed += c.spray_removed;
   }
   state.particle_curvature_substep = fit_curvatures_ ? state.substep : -1;
+  double largest_shift = 0.0;
+  if (this->settings_.volume_correction)
+    for (std::size_t id = 1; id < in.phi.size(); ++id) {
+      const double shift = correctRegionVolume(
+          in.phi[id], state.grid, in.table[static_cast<int>(id)].rest_volume, state.particles[id]);
+      largest_shift = std::max(largest_shift, std::abs(shift));
+    }
   this->diagnostics_ = {{"reseeded_cells", static_cast<double>(total.reseeded_cells)},
-                        {"removed", static_cast<double>(total.removed)}};
+                        {"removed", static_cast<double>(total.removed)},
+                        {"spray_removed", static_cast<double>(total.spray_removed)},
+                        {"volume_shift_cells", largest_shift}};
 }
 
 template CorrectionCounts correctParticles<2>(const RegionalLevelSet<2>&, const Grid<2>&,

@@ -32,6 +32,8 @@ struct MlslsSettings {
   double mls_radius = param::kMlsRadius.number;                                 // r_MLS in cells
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(2), 2);  // r_RM, cells
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);  // reseeding draws on it
+  int min_neighbours = static_cast<int>(param::kMinNeighbours.number);    // spray rule
+  bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles held at V0
 
   static MlslsSettings fromScene(const Scene& scene);
 };
@@ -163,6 +165,7 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
 // (NaN for the reseeded ones), in the particles' final order.
 struct CorrectionCounts {
   std::size_t reseeded_cells = 0, removed = 0;
+  std::size_t spray_removed = 0;  // particles of too few same-facing neighbours (the spray rule)
 };
 template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,

@@ -32,6 +32,8 @@ MlslsSettings MlslsSettings::fromScene(const Scene& scene) {
   s.particles_per_cell = scene.method.particles_per_cell;
   s.mls_radius = scene.method.mls_radius;
   s.removal_radius = scene.method.removal_radius;
+  s.min_neighbours = scene.method.min_neighbours;
+  s.volume_correction = scene.method.volume_correction;
   s.seed = scene.seed;
   return s;
 }
