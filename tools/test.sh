@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian machine, builds bubblesim (CUDA backend when nvcc is found, plus a
-# CPU-only compile check), runs the test suite with ctest, then fuzzes the scene parser for a
-# minute (clang build in build-fuzz/). Used by .ci/run.
+# CPU-only compile check), runs the test suite with ctest, then fuzzes the scene parser and
+# `info` for 45 s each (clang build in build-fuzz/). Used by .ci/run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,5 +29,5 @@ fi
 echo "== tests"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
-echo "== fuzz the scene parser for 60 s (tools/fuzz.sh, docs/reliability.md)"
-bash tools/fuzz.sh 60
+echo "== fuzz the scene parser and info for 45 s each (tools/fuzz.sh, docs/reliability.md)"
+bash tools/fuzz.sh 45
