@@ -4,6 +4,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# ctest -j N runs several OpenMP programs at once on N cores. libgomp's default wait policy
+# spins between parallel regions, so oversubscribed tests slowed each other down by 3-5x
+# (examples: 11.7 s alone, 58.8 s beside cli and stability_extremes on the 2-core VM; 300 s,
+# a timeout, on CI). Sleeping waiters make that 18.3 s (docs/batch.md, several runs on the
+# same cores).
+set(BUBBLESIM_TEST_ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
 add_executable(bubblesim_unit_tests
   unit/test_grid.cpp
   unit/test_json_object.cpp
@@ -30,7 +37,8 @@ target_link_libraries(bubblesim_unit_tests PRIVATE bubblesim_pipeline bubblesim_
                                                    GTest::gtest_main bubblesim_warnings)
 target_compile_definitions(bubblesim_unit_tests PRIVATE
   BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(bubblesim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(bubblesim_unit_tests PROPERTIES LABELS unit ENVIRONMENT ${BUBBLESIM_TEST_ENVIRONMENT}
+                     DISCOVERY_TIMEOUT 60)
 
 # Small variants of the validation cases (docs/references.md); full sizes run in tools/ studies.
 add_executable(bubblesim_validation_tests
@@ -41,14 +49,16 @@ target_link_libraries(bubblesim_validation_tests PRIVATE bubblesim_pipeline bubb
                                                          GTest::gtest_main bubblesim_warnings)
 target_compile_definitions(bubblesim_validation_tests PRIVATE
   BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(bubblesim_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(bubblesim_validation_tests PROPERTIES LABELS validation
+                     ENVIRONMENT ${BUBBLESIM_TEST_ENVIRONMENT} DISCOVERY_TIMEOUT 60)
 
 set(BUBBLESIM_PYTHON /usr/bin/python3)
 # A Python test: python_test(NAME SCRIPT LABEL TIMEOUT ARG...) runs SCRIPT (relative to tests/)
 # with the arguments given, under that label and timeout.
 function(python_test name script label timeout)
   add_test(NAME ${name} COMMAND ${BUBBLESIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
-  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+                                           ENVIRONMENT ${BUBBLESIM_TEST_ENVIRONMENT})
 endfunction()
 
 set(BUBBLESIM_BINARY $<TARGET_FILE:bubblesim>)
@@ -77,7 +87,7 @@ if(BUBBLESIM_HAVE_CUDA)
     add_executable(test_${twin}_gpu gpu/test_${twin}_gpu.cpp)
     target_link_libraries(test_${twin}_gpu PRIVATE bubblesim_cuda bubblesim_cpu bubblesim_core
                                                    GTest::gtest_main bubblesim_warnings)
-    gtest_discover_tests(test_${twin}_gpu PROPERTIES LABELS gpu
+    gtest_discover_tests(test_${twin}_gpu PROPERTIES LABELS gpu ENVIRONMENT ${BUBBLESIM_TEST_ENVIRONMENT}
                          SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" DISCOVERY_TIMEOUT 60)
   endforeach()
 endif()
