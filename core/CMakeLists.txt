@@ -48,6 +48,7 @@ endif()
 add_library(bubblesim_core STATIC
   regions/shape_sdf.cpp
   regions/region_table.cpp
+  regions/topology_event.cpp
   regions/interface_state.cpp
   regions/initial_interfaces.cpp
   regions/region_statistics.cpp

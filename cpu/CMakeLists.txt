@@ -17,6 +17,10 @@ add_library(bubblesim_cpu STATIC
   tracking/particle_advection.cpp
   tracking/particle_to_grid.cpp
   tracking/grid_to_particle.cpp
-  tracking/mls_curvature.cpp)
+  tracking/mls_curvature.cpp
+  topology/region_components.cpp
+  topology/region_split.cpp
+  topology/region_merge.cpp
+  topology/topology_stage.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

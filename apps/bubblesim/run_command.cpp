@@ -27,6 +27,7 @@
 #include "core/io/process_memory.h"
 #include "core/io/run_report.h"
 #include "core/regions/region_statistics.h"
+#include "core/scene/number_text.h"
 #include "core/scene/scene_error.h"
 #include "core/sim/memory_estimate.h"
 #include "core/sim/simulation.h"
@@ -360,14 +361,43 @@ void recordRegions(const SimState<D>& state, FrameRecord& record) {
   const InterfaceState<D>& interfaces = state.interfaces;
   const auto statistics = regionStatistics(interfaces, state.velocity);
   for (const RegionInfo& r : interfaces.table.rows()) {
+    if (!r.active()) continue;  // merged away: its event says so
     const RegionStatistics<D>& st = statistics[static_cast<std::size_t>(r.id)];
-    RegionVolume row{r.id, r.name, toString(r.kind), st.volume, {}, {}, st.perimeter};
+    RegionVolume row{r.id, r.name, toString(r.kind), st.volume, {}, {}, st.perimeter, {}};
+    if (r.parent >= 0) row.parent = interfaces.table[r.parent].name;
     for (int a = 0; a < D; ++a) {
       row.centroid.push_back(st.centroid[a]);
       row.mean_velocity.push_back(st.mean_velocity[a]);
     }
     record.regions.push_back(std::move(row));
   }
+}
+
+// The frame's topology events, their regions named.
+void recordEvents(const FrameStats& stats, const RegionTable& table, FrameRecord& record) {
+  for (const TopologyEvent& e : stats.events) {
+    EventRecord row{toString(e.kind), e.time, e.reason, {}, e.volumes};
+    for (int id : e.regions) row.regions.push_back(table[id].name);
+    record.events.push_back(std::move(row));
+  }
+}
+
+// "frame 12: bubble split into bubble, bubble.1 (pinched off)", for the progress output.
+std::string eventLine(int frame, const EventRecord& e) {
+  std::string line = "frame " + std::to_string(frame) + ": ";
+  auto list = [&](std::size_t from) {
+    std::string names;
+    for (std::size_t k = from; k < e.regions.size(); ++k)
+      names += (k > from ? ", " : "") + e.regions[k];
+    return names;
+  };
+  if (e.kind == "split")
+    line += e.regions[0] + " split into " + list(0);
+  else if (e.kind == "merge")
+    line += e.regions[1] + " merged into " + e.regions[0];
+  else
+    line += e.regions[0] + " lost a fragment of " + numberText(e.volumes[0]) + " (volume)";
+  return line + " (" + e.reason + ")";
 }
 
 template <int D>
@@ -426,10 +456,12 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     FrameRecord record = frameRecord(stats);
     if (f >= range.first) writeFrameFiles(writer, sim.state(), stats, scene, record);
     recordRegions(sim.state(), record);
+    recordEvents(stats, sim.state().interfaces.table, record);
     recordMemory(pipeline, device, record);
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report.addFrame(record);
     report.write();
+    for (const EventRecord& e : record.events) progress.message(eventLine(stats.frame, e));
     progress.frameDone(stats.frame, stats.time, stats.substeps, record.wall_s, record.file);
     const bool stopping = g_stop.load() && f < range.last;
     checkpoints.frameDone(f, sim.saveState(), stopping);

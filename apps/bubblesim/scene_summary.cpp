@@ -95,9 +95,9 @@ void printSceneSummary(const Scene& scene, std::ostream& out, double max_memory)
       << toString(scene.method.advection) << ", pressure tolerance "
       << scene.method.pressure_tolerance << ", narrow band " << scene.method.band_cells
       << " cells\n";
-  // Regions of one liquid phase (a drop above its bath) would coalesce where they meet: a
-  // topology change neither tracker models (docs/validation.md, the examples).
-  for (std::size_t p = 0; p < scene.phases.size(); ++p) {
+  // Regions of one liquid phase (a drop above its bath) merge where they come to touch, unless
+  // the scene turns that rule off (docs/method.md §6).
+  for (std::size_t p = 0; p < scene.phases.size() && !scene.method.topology.merge_liquids; ++p) {
     if (scene.phases[p].kind != PhaseKind::kLiquid) continue;
     std::vector<std::string> names;
     for (int id = 0; id <= static_cast<int>(scene.regions.size()); ++id)
@@ -106,12 +106,8 @@ void printSceneSummary(const Scene& scene, std::ostream& out, double max_memory)
     out << "  NOTE: liquid \"" << scene.phases[p].name << "\" fills " << names.size()
         << " regions (";
     for (std::size_t k = 0; k < names.size(); ++k) out << (k ? ", " : "") << names[k];
-    out << "): where they meet they would coalesce, which is not modelled ("
-        << (scene.method.tracker == TrackerKind::kMlsls
-                ? "with mlsls the smaller one breaks into fragments and its volume runs "
-                  "away; method.tracker \"levelset\" merges them by numerical diffusion"
-                : "levelset merges them by numerical diffusion")
-        << ")\n";
+    out << "): where they meet they keep their interface, since "
+           "/method/topology/merge_liquids is false\n";
   }
   const auto plan = planStages(scene);
   out << "stages:       " << (plan.empty() ? "none needed (nothing moves)" : "") << "\n";

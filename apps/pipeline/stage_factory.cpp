@@ -12,6 +12,7 @@
 #include "cpu/flow/velocity_advection.h"
 #include "cpu/flow/viscosity.h"
 #include "cpu/flow/viscosity_cg.h"
+#include "cpu/topology/topology_stage.h"
 
 #ifdef BUBBLESIM_HAVE_CUDA
 #include "cuda/advection.h"
@@ -66,6 +67,8 @@ std::unique_ptr<Stage<D>> makeStage(StageId id, const Scene& scene, Device devic
     case StageId::kGridToParticle:
     case StageId::kInterfaceCurvature:
       return trackerStages<D>(scene.method.tracker)(id, scene);
+    case StageId::kTopology:
+      return std::make_unique<cpu::Topology<D>>(scene.method.topology, scene.events);
     case StageId::kAdvectVelocity:
       return std::make_unique<VelocityAdvection<D>>(scene.method.advection,
                                                     velocityAdvection(device));

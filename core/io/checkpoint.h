@@ -12,7 +12,8 @@
 
 namespace bubblesim {
 
-constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: the region table is saved whole (names, parents, merges), for the topology stage.
+constexpr std::uint32_t kCheckpointVersion = 2;
 
 // A checkpoint that cannot be used: bad magic or version, truncated, wrong checksum.
 class CheckpointError : public std::runtime_error {

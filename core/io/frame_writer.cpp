@@ -222,6 +222,7 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   }
   if (spec_.regions) {
     for (int id = 0; id < interfaces.table.size(); ++id) {
+      if (!interfaces.table[id].active()) continue;  // merged away (its event is in the report)
       const RegionalLevelSet<D>& phi = interfaces.phi[static_cast<std::size_t>(id)];
       auto g = levelSetGrid<D>(interfaces.table[id].name, grid_, impl_->transform, phi.lo(),
                                phi.hi(), [&](const Index<D>& c) { return phi.value(c); });

@@ -29,8 +29,16 @@ void RunReport::addFrame(const FrameRecord& r) {
     if (!v.centroid.empty()) region["centroid"] = v.centroid;
     if (!v.mean_velocity.empty()) region["mean_velocity"] = v.mean_velocity;
     if (v.perimeter > 0) region["perimeter"] = v.perimeter;
+    if (!v.parent.empty()) region["parent"] = v.parent;
     row["regions"].push_back(std::move(region));
   }
+  row["events"] = nlohmann::json::array();
+  for (const EventRecord& e : r.events)
+    row["events"].push_back({{"kind", e.kind},
+                             {"time", e.time},
+                             {"reason", e.reason},
+                             {"regions", e.regions},
+                             {"volumes", e.volumes}});
   row["memory"] = {{"host_resident_bytes", r.memory.host_resident},
                    {"host_peak_bytes", r.memory.host_peak},
                    {"device_bytes", r.memory.device},

@@ -1,6 +1,6 @@
 // \brief report.json in the output folder: the scene, the machine, one row per frame (time,
-// wall seconds, substeps, binding dt limit, seconds per stage, region volumes, memory, file and
-// its bytes)
+// wall seconds, substeps, binding dt limit, seconds per stage, region volumes, topology events,
+// memory, file and its bytes)
 // and the output size (estimated and actual bytes per frame). Rewritten
 // atomically after every frame so a reader always sees a complete document; room for the last
 // rewrite is reserved, so that a full disk does not leave it saying "running".
@@ -26,6 +26,16 @@ struct RegionVolume {
   std::vector<double> centroid;       // dimension components
   std::vector<double> mean_velocity;  // dimension components
   double perimeter = 0.0;             // 2D only; omitted when 0
+  std::string parent;                 // the region it split from; omitted when empty
+};
+
+// A topology event (core/regions/topology_event.h) with its regions named.
+struct EventRecord {
+  std::string kind;  // "split", "merge", "remove"
+  double time = 0.0;
+  std::string reason;
+  std::vector<std::string> regions;  // as TopologyEvent::regions
+  std::vector<double> volumes;
 };
 
 // Memory at the end of a frame, bytes: the process (resident now and peak so far), the device
@@ -47,7 +57,8 @@ struct FrameRecord {
   std::string dt_limit;
   std::map<std::string, double> stages;
   std::map<std::string, double> diagnostics;  // e.g. "projection.pressure_iterations"
-  std::vector<RegionVolume> regions;
+  std::vector<RegionVolume> regions;  // the regions that exist at the frame's end
+  std::vector<EventRecord> events;    // the frame's topology events, in order
   FrameMemory memory;
   std::string file;            // empty when the frame was simulated but not written (--frames)
   std::string particles_file;  // empty unless output.grids.particles

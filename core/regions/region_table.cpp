@@ -1,6 +1,7 @@
 #include "core/regions/region_table.h"
 
 #include <algorithm>
+#include <string>
 
 namespace bubblesim {
 
@@ -22,6 +23,32 @@ RegionTable::RegionTable(const Scene& scene) {
 bool RegionTable::hasLiquid() const {
   return std::any_of(rows_.begin(), rows_.end(),
                      [](const RegionInfo& r) { return r.kind == PhaseKind::kLiquid; });
+}
+
+int RegionTable::addChild(int parent) {
+  RegionInfo row = rows_[static_cast<std::size_t>(parent)];
+  const std::string base = row.name + ".";
+  int n = 1;
+  while (find(base + std::to_string(n)) >= 0) ++n;
+  row.id = size();
+  row.name = base + std::to_string(n);
+  row.parent = parent;
+  row.merged_into = -1;
+  row.rest_volume = 0.0;
+  rows_.push_back(row);
+  return row.id;
+}
+
+int RegionTable::survivorOf(int id) const {
+  while (rows_[static_cast<std::size_t>(id)].merged_into >= 0)
+    id = rows_[static_cast<std::size_t>(id)].merged_into;
+  return id;
+}
+
+int RegionTable::find(const std::string& name) const {
+  for (const RegionInfo& r : rows_)
+    if (r.name == name) return r.id;
+  return -1;
 }
 
 }  // namespace bubblesim

@@ -17,6 +17,12 @@ struct RegionInfo {
   double density = 0.0;
   double viscosity = 0.0;
   double rest_volume = 0.0;  // V0 for volume control (Kim et al. 2007), from the initial state
+  // Topology (docs/method.md §6): the region this one split from (-1 for the scene's regions)
+  // and the one it merged into (-1 while it exists; a merged region keeps its row, so that ids
+  // never change).
+  int parent = -1;
+  int merged_into = -1;
+  bool active() const { return merged_into < 0; }
 };
 
 class RegionTable {
@@ -29,6 +35,13 @@ class RegionTable {
   RegionInfo& operator[](int id) { return rows_[static_cast<std::size_t>(id)]; }
   const std::vector<RegionInfo>& rows() const { return rows_; }
   bool hasLiquid() const;
+  // Appends a row for a region split from `parent` (same phase, name "<parent>.<n>" with the
+  // lowest n no row uses yet); returns its id.
+  int addChild(int parent);
+  // The region that `id` is now part of: itself, or where its merges led.
+  int survivorOf(int id) const;
+  // The row with this name, or -1.
+  int find(const std::string& name) const;
 
  private:
   std::vector<RegionInfo> rows_;

@@ -234,6 +234,26 @@ inline constexpr Parameter kVolumeCorrection =
     declare("/method/mlsls/volume_correction", T::kBoolean,
             "particles moved along their normals to the region's rest volume")
         .defaultsTo(0.0);
+// Topology (docs/method.md §6): pieces of a region become regions, pieces under
+// min_fragment_cells cells are removed as unresolved, liquids of one phase merge on contact.
+inline constexpr Parameter kTopologySplit =
+    declare("/method/topology/split", T::kBoolean, "connected pieces of a region become regions")
+        .defaultsTo(1);
+inline constexpr Parameter kMinFragmentCells =
+    declareInteger("/method/topology/min_fragment_cells",
+                   "a smaller piece is removed as unresolved, not made a region")
+        .defaultsTo(4)
+        .atLeast(1);
+inline constexpr Parameter kMergeLiquids =
+    declare("/method/topology/merge_liquids", T::kBoolean,
+            "regions of the same liquid phase merge where they touch")
+        .defaultsTo(1);
+// Scripted events (docs/scene-format.md "events"): merge two named regions at a frame's start.
+inline constexpr Parameter kEvents =
+    declare("/events", T::kArray, "scripted topology events").defaultsTo("[]");
+inline constexpr Parameter kEventFrame =
+    declareInteger("/events/*/frame", "the frame at whose first substep the event happens")
+        .atLeast(1);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -283,8 +303,13 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kRemovalRadius,
     &param::kMinNeighbours,
     &param::kVolumeCorrection,
+    &param::kTopologySplit,
+    &param::kMinFragmentCells,
+    &param::kMergeLiquids,
     &param::kPressureTolerance,
     &param::kPressureMaxIterations,
+    &param::kEvents,
+    &param::kEventFrame,
 };
 
 // The defaults that depend on the scene. n_seed: 8 along a 2D interface, 16 on a 3D one.

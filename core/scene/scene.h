@@ -90,6 +90,21 @@ struct VelocitySpec {
   std::optional<VelocityFieldSpec> initial;
 };
 
+// Topology changes (docs/method.md §6).
+struct TopologySpec {
+  bool split = param::kTopologySplit.number != 0.0;
+  int min_fragment_cells = static_cast<int>(param::kMinFragmentCells.number);
+  bool merge_liquids = param::kMergeLiquids.number != 0.0;
+};
+
+// A scripted event (/events/i): regions merge[0] and merge[1] (scene names, the ambient's
+// included) become one at the first substep of `frame`; the lower region id is kept.
+struct EventSpec {
+  int frame = 1;
+  std::array<std::string, 2> merge;
+  std::string pointer;  // "/events/i", for messages
+};
+
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.
 struct MethodSpec {
   TrackerKind tracker = TrackerKind::kMlsls;
@@ -105,6 +120,7 @@ struct MethodSpec {
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(3), 3);
   int min_neighbours = static_cast<int>(param::kMinNeighbours.number);  // spray rule
   bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles to V0
+  TopologySpec topology;
 };
 
 struct Scene {
@@ -122,6 +138,7 @@ struct Scene {
   VelocitySpec velocity;
   OutputSpec output;
   MethodSpec method;
+  std::vector<EventSpec> events;  // in frame order
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);
   std::string quality = param::kQuality.text;  // the preset that filled the method/time defaults
 

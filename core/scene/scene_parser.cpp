@@ -1,5 +1,6 @@
 #include "core/scene/scene_parser.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -250,6 +251,11 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   m.min_neighbours = mls.integer(param::kMinNeighbours);
   m.volume_correction = mls.boolean(param::kVolumeCorrection);
   mls.rejectUnknownKeys();
+  JsonObject topology = o.optionalObject("topology");
+  m.topology.split = topology.boolean(param::kTopologySplit);
+  m.topology.min_fragment_cells = topology.integer(param::kMinFragmentCells);
+  m.topology.merge_liquids = topology.boolean(param::kMergeLiquids);
+  topology.rejectUnknownKeys();
   JsonObject p = o.optionalObject("pressure");
   m.pressure_tolerance = p.number(param::kPressureTolerance);
   m.pressure_max_iterations = p.integer(param::kPressureMaxIterations);
@@ -259,6 +265,49 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
 
 // One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
 // domain centre.
+// /events: each {"frame": F, "merge": [A, B]} names two regions of the scene and a frame of the
+// run; sorted by frame (stable), as the topology stage fires them.
+std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
+  std::vector<EventSpec> events;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    JsonObject e(list[i], "/events/" + std::to_string(i));
+    EventSpec event;
+    event.pointer = e.pointer();
+    event.frame = e.integer(param::kEventFrame);
+    if (event.frame > scene.time.frames)
+      throw SceneError(e.pointerOf("frame"), "is past the run's last frame (/time/frames = " +
+                                                 std::to_string(scene.time.frames) + ")");
+    json& names = e.array("merge");
+    if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
+      throw SceneError(e.pointerOf("merge"), "must be two region names, e.g. [\"bubble_a\", \"bubble_b\"]");
+    for (std::size_t k = 0; k < 2; ++k) {
+      event.merge[k] = names[k].get<std::string>();
+      bool known = event.merge[k] == scene.ambient.name;
+      for (const RegionSpec& r : scene.regions) known = known || r.name == event.merge[k];
+      if (!known)
+        throw SceneError(e.pointerOf("merge") + "/" + std::to_string(k),
+                         "names no region of the scene (\"" + event.merge[k] + "\")");
+    }
+    if (event.merge[0] == event.merge[1])
+      throw SceneError(e.pointerOf("merge"), "names the same region twice");
+    auto kindOf = [&](const std::string& region) {
+      const RegionSpec& spec = region == scene.ambient.name
+                                   ? scene.ambient
+                                   : *std::find_if(scene.regions.begin(), scene.regions.end(),
+                                                   [&](const RegionSpec& r) { return r.name == region; });
+      return scene.phases[static_cast<std::size_t>(spec.phase)].kind;
+    };
+    if (kindOf(event.merge[0]) != kindOf(event.merge[1]))
+      throw SceneError(e.pointerOf("merge"), "names a gas region and a liquid one: only regions "
+                                             "of one kind merge (a bubble bursts into gas)");
+    e.rejectUnknownKeys();
+    events.push_back(std::move(event));
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const EventSpec& a, const EventSpec& b) { return a.frame < b.frame; });
+  return events;
+}
+
 VelocityFieldSpec parseVelocityField(JsonObject o, const Scene& scene) {
   const int d = scene.dimension;
   VelocityFieldSpec field;
@@ -362,7 +411,7 @@ Scene parseScene(json document, const std::string& name) {
 
   root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
   root.rejectNotSupportedYet("emitters", "bubble emitters");
-  root.rejectNotSupportedYet("events", "scripted events");
+  scene.events = parseEvents(root.array(keyOf(param::kEvents), /*required=*/false), scene);
   root.allow("$schema");  // for editors; not part of the resolved scene
   root.rejectUnknownKeys();
   if (document.contains("$schema")) document.erase("$schema");

@@ -10,6 +10,7 @@
 #include "core/particles/particle_set.h"
 #include "core/regions/face_density.h"
 #include "core/regions/interface_state.h"
+#include "core/regions/topology_event.h"
 
 namespace bubblesim {
 
@@ -39,6 +40,10 @@ struct SimState {
   // the interfaces by then, and no later stage of the substep moves them), reused by the rest.
   std::array<std::vector<double>, 3> face_density;
   std::int64_t face_density_substep = -1;
+
+  // The topology events of the frame being advanced (the topology stage appends them; the
+  // Simulation hands them to the frame's FrameStats). Empty at a frame boundary, so not saved.
+  std::vector<TopologyEvent> topology_events;
 };
 
 // The face densities of component `axis` for the current substep, built once per substep.

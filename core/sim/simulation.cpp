@@ -132,6 +132,8 @@ FrameStats Simulation<D>::advanceFrame(const std::atomic<bool>* stop) {
   }
   state_.frame = stats.frame;
   stats.time = state_.time;
+  stats.events = std::move(state_.topology_events);
+  state_.topology_events.clear();
   return stats;
 }
 
@@ -197,6 +199,30 @@ void getMac(const char*& p, const char* end, MacField<D>& u, const char* what) {
   }
 }
 
+// The rows saveState wrote: the scene's regions (the names must match) and those the topology
+// stage added since (docs/method.md §6), re-added in their order so that ids and names agree.
+void loadRegionTable(const char*& p, const char* end, RegionTable& table) {
+  const int rows = get<std::int32_t>(p, end);
+  if (rows < table.size() || rows > (1 << 24))
+    throw StateFormatError("saved for another number of regions");
+  for (int r = 0; r < rows; ++r) {
+    const std::string name = state_bytes::getString(p, end);
+    const int parent = get<std::int32_t>(p, end);
+    const int merged_into = get<std::int32_t>(p, end);
+    if (r >= table.size()) {
+      if (parent < 0 || parent >= r) throw StateFormatError("a split region without its parent");
+      table.addChild(parent);
+      table[r].name = name;
+    } else if (table[r].name != name) {
+      throw StateFormatError("saved for other regions (\"" + name + "\" where the scene has \"" +
+                             table[r].name + "\")");
+    }
+    if (merged_into >= rows) throw StateFormatError("a region merged into one that is not saved");
+    table[r].merged_into = merged_into;
+    table[r].rest_volume = get<double>(p, end);
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -217,7 +243,12 @@ std::vector<char> Simulation<D>::saveState() const {
   putVector(out,
             std::vector<float>(in.phi_global.data(), in.phi_global.data() + in.phi_global.size()));
   put<std::int32_t>(out, in.table.size());
-  for (const RegionInfo& r : in.table.rows()) put<double>(out, r.rest_volume);
+  for (const RegionInfo& r : in.table.rows()) {
+    putString(out, r.name);
+    put<std::int32_t>(out, r.parent);
+    put<std::int32_t>(out, r.merged_into);
+    put<double>(out, r.rest_volume);
+  }
   put<std::uint64_t>(out, in.phi.size());
   for (const RegionalLevelSet<D>& phi : in.phi) {
     putIndex<D>(out, phi.lo());
@@ -258,11 +289,10 @@ void Simulation<D>::loadState(const std::vector<char>& bytes) {
   in.band = get<float>(p, end);
   getField(p, end, in.chi, "chi_G");
   getField(p, end, in.phi_global, "phi_G");
-  if (get<std::int32_t>(p, end) != in.table.size())
-    throw StateFormatError("saved for another number of regions");
-  for (int r = 0; r < in.table.size(); ++r) in.table[r].rest_volume = get<double>(p, end);
-  if (get<std::uint64_t>(p, end) != in.phi.size())
+  loadRegionTable(p, end, in.table);
+  if (get<std::uint64_t>(p, end) != static_cast<std::uint64_t>(in.table.size()))
     throw StateFormatError("saved for another number of regional level sets");
+  in.phi.resize(static_cast<std::size_t>(in.table.size()));
   for (RegionalLevelSet<D>& phi : in.phi) {
     const Index<D> lo = getIndex<D>(p, end);
     const Index<D> hi = getIndex<D>(p, end);

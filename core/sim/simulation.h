@@ -30,6 +30,7 @@ struct FrameStats {
   std::map<std::string, double> stage_seconds;  // wall seconds per stage in this frame
   std::map<std::string, double> diagnostics;    // "<stage>.<figure>": max over the substeps
   bool interrupted = false;                     // stopped by a signal before the frame's end
+  std::vector<TopologyEvent> events;            // splits, merges and removals, in order
 };
 
 template <int D>

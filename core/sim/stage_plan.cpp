@@ -95,6 +95,19 @@ const StageRow kStages[] = {
     {StageId::kRedistance, "redistance", trackerStage},
     {StageId::kParticleToGrid, "particle_to_grid", trackerStage},
     {StageId::kGridToParticle, "grid_to_particle", trackerStage},
+    {StageId::kTopology, "topology",
+     [](StageId, const Scene& s, const SceneNeeds& n) -> std::string {
+       const TopologySpec& t = s.method.topology;
+       if (!n.track || s.regions.empty() || !(t.split || t.merge_liquids || !s.events.empty()))
+         return "";
+       std::string what;
+       for (const auto& [on, rule] :
+            {std::pair{t.split, "pieces of a region become regions"},
+             std::pair{t.merge_liquids && s.regions.size() > 0, "liquids merge on contact"},
+             std::pair{!s.events.empty(), "/events"}})
+         if (on) what += (what.empty() ? "" : "; ") + std::string(rule);
+       return what;
+     }},
     {StageId::kInterfaceCurvature, "interface_curvature",
      [](StageId, const Scene& s, const SceneNeeds& n) -> std::string {
        return n.curvature ? trackerRow(s.method.tracker).curvature : "";

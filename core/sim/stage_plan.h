@@ -18,6 +18,7 @@ enum class StageId {
   kRedistance,
   kParticleToGrid,
   kGridToParticle,
+  kTopology,
   kInterfaceCurvature,
   kAdvectVelocity,
   kViscosity,

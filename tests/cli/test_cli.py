@@ -58,7 +58,7 @@ TINY = {
 }
 
 FRAME_KEYS = {"frame", "time", "wall_s", "substeps", "dt_limit", "stages", "diagnostics", "regions",
-              "memory", "file", "bytes"}
+              "events", "memory", "file", "bytes"}
 MEMORY_KEYS = {"host_resident_bytes", "host_peak_bytes", "device_bytes", "interface_bytes",
                "particle_bytes"}
 
@@ -312,7 +312,10 @@ class BadScenes(CliTestCase):
                                 set_args=["/velocity/prescribed/x=sin("])
 
     def test_block_not_supported_yet(self):
-        self.assert_scene_fails(tiny(events=[]), "/events", "not supported yet")
+        self.assert_scene_fails(tiny(events=[{"frame": 1, "merge": ["bub", "nope"]}]),
+                                "/events/0/merge/1", "names no region")
+        self.assert_scene_fails(tiny(events=[{"frame": 9, "merge": ["bub", "pool"]}]),
+                                "/events/0/frame", "past the run's last frame")
         self.assert_scene_fails(tiny(emitters=[]), "/emitters", "not supported yet")
         self.assert_scene_fails(tiny(**{"output/grids": {"particles": True},
                                         "method/tracker": "levelset"}),
@@ -499,9 +502,10 @@ class GoodPaths(CliTestCase):
             self.assertEqual(proc.returncode, OK, proc.stderr)
             self.assertIn("regions", proc.stdout)
 
-    def test_validate_notes_liquid_regions_that_would_coalesce(self):
-        """A drop above a bath of the same liquid: validate says that their meeting is not
-        modelled (docs/validation.md, the examples); one liquid region says nothing."""
+    def test_validate_notes_liquid_regions_that_do_not_merge(self):
+        """A drop above a bath of the same liquid with /method/topology/merge_liquids off:
+        validate says that they keep their interface where they meet; with the rule on (the
+        default), or with one liquid region, it says nothing."""
         scene = tiny(ambient={"name": "room", "phase": "air"}, regions=[
             {"name": "drop", "phase": "water",
              "shape": {"type": "circle", "center": [0.5, 0.7], "radius": 0.1}},
@@ -509,8 +513,13 @@ class GoodPaths(CliTestCase):
              "shape": {"type": "halfspace", "point": [0, 0.3], "normal": [0, 1]}}])
         proc = bubblesim("validate", self.write("drop.json", scene))
         self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertNotIn("NOTE", proc.stdout)
+        proc = bubblesim("validate", self.write("drop.json", scene),
+                         "--set", "/method/topology/merge_liquids=false")
+        self.assertEqual(proc.returncode, OK, proc.stderr)
         self.assertIn('NOTE: liquid "water" fills 2 regions (drop, bath): where they meet they '
-                      "would coalesce, which is not modelled (with mlsls", proc.stdout)
+                      "keep their interface, since /method/topology/merge_liquids is false",
+                      proc.stdout)
         proc = bubblesim("validate", self.write("tiny.json", TINY))
         self.assertNotIn("NOTE", proc.stdout)
 
@@ -577,18 +586,43 @@ class GoodPaths(CliTestCase):
                     phases={"water": {"kind": "liquid", "density": 1000, "viscosity": 1e-3},
                             "air": {"kind": "gas", "density": 1.2, "viscosity": 1.8e-5}})
         proc, report = self.run_report(lean, "--frames", "1")
-        self.assertIn("stages: advect_interfaces particle_to_grid grid_to_particle advect_velocity "
-                      "projection\n", proc.stdout)
+        self.assertIn("stages: advect_interfaces particle_to_grid grid_to_particle topology "
+                      "advect_velocity projection\n", proc.stdout)
         self.assertEqual(set(report["frames"][0]["stages"]),
-                         {"advect_interfaces", "particle_to_grid", "grid_to_particle",
+                         {"advect_interfaces", "particle_to_grid", "grid_to_particle", "topology",
                           "advect_velocity", "projection"})
         self.assertFalse([k for k in report["frames"][0]["diagnostics"]
                           if k.startswith("viscosity.")])
         proc, report = self.run_report(full, "--frames", "1")
         self.assertEqual(set(report["frames"][0]["stages"]),
-                         {"advect_interfaces", "particle_to_grid", "grid_to_particle",
+                         {"advect_interfaces", "particle_to_grid", "grid_to_particle", "topology",
                           "interface_curvature", "advect_velocity", "viscosity", "projection"})
         self.assertIn("viscosity.iterations", report["frames"][0]["diagnostics"])
+
+    def test_a_scripted_merge_is_reported_and_leaves_the_frames(self):
+        """/events: two bubbles merge at frame 2; the event is on the progress output and in
+        report.json, and the merged-away region has no grid from then on."""
+        scene = tiny(name="merging", events=[{"frame": 2, "merge": ["bub2", "bub"]}],
+                     output={"prefix": "tinyp", "grids": {"regions": True}})
+        scene["regions"].append({"name": "bub2", "phase": "air",
+                                 "shape": {"type": "circle", "center": [0.6, 0.5], "radius": 0.15}})
+        proc, report = self.run_report(scene)
+        self.assertIn("frame 2: bub2 merged into bub (/events/0)\n", proc.stdout)
+        frames = report["frames"]
+        self.assertEqual([len(f["events"]) for f in frames], [0, 1, 0])
+        event = frames[1]["events"][0]
+        self.assertEqual((event["kind"], event["regions"], event["reason"]),
+                         ("merge", ["bub", "bub2"], "/events/0"))
+        self.assertEqual([sorted(r["name"] for r in f["regions"]) for f in frames],
+                         [["bub", "bub2", "pool"], ["bub", "pool"], ["bub", "pool"]])
+        merged = next(r for r in frames[1]["regions"] if r["name"] == "bub")["volume"]
+        self.assertAlmostEqual(merged / sum(event["volumes"]), 1.0, delta=0.01)
+        self.assertIsNotNone(vdb, "/usr/bin/python3 needs pyopenvdb for this test")
+        out = os.path.join(self.tmp, "out_merging")
+        names = [{g.name for g in vdb.readAll(os.path.join(out, f"tinyp.000{n}.vdb"))[0]}
+                 for n in (1, 2)]
+        self.assertIn("bub2", names[0])
+        self.assertNotIn("bub2", names[1])
 
     def test_prescribed_velocity_runs_only_the_tracker(self):
         scene = tiny(name="kinematic", velocity={"prescribed": {"x": "2 + 0*t", "y": "0"}},
@@ -600,11 +634,12 @@ class GoodPaths(CliTestCase):
             self.assertNotIn(solve, proc.stdout)
         proc, report = self.run_report(scene)
         self.assertIn("stages: prescribed_velocity advect_interfaces particle_to_grid "
-                      "grid_to_particle\n", proc.stdout)
+                      "grid_to_particle topology\n", proc.stdout)
         x0 = TINY["regions"][0]["shape"]["center"][0]
         for row in report["frames"]:
             self.assertEqual(set(row["stages"]), {"prescribed_velocity", "advect_interfaces",
-                                                  "particle_to_grid", "grid_to_particle"})
+                                                  "particle_to_grid", "grid_to_particle",
+                                                  "topology"})
             self.assertEqual(row["dt_limit"], "cfl")
             self.assertEqual(row["substeps"], 2)  # dt <= dx / 2 = 1/32 s < 1/24 s
             bub = next(r for r in row["regions"] if r["name"] == "bub")

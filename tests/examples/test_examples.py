@@ -6,9 +6,9 @@
   films hold). It failed with the levelset tracker (CFL, frame 19) and tripled its bubbles with
   mlsls while it used water and 24 cm air bubbles at 64², a breakup no tracker here resolves
   (docs/validation.md, foam example).
-- configs/examples/droplet_3d.json (levelset: a drop meeting its bath would coalesce, which
-  mlsls does not model), first 4 frames: the droplet falls onto the bath and the run goes through
-  the impact (frame 3), which the per-substep max_substeps prediction used to fail.
+- configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
+  merges with it (the topology stage, a liquid merge), and the run goes through the impact, which
+  the per-substep max_substeps prediction used to fail.
 
 Usage: /usr/bin/python3 tests/examples/test_examples.py <path-to-bubblesim>
 """
@@ -114,19 +114,27 @@ class FoamExample(unittest.TestCase):
 
 
 class DropletExample(unittest.TestCase):
-    def test_droplet_falls_onto_the_bath(self):
+    def test_droplet_falls_onto_the_bath_and_merges(self):
         with tempfile.TemporaryDirectory(prefix="bubblesim_droplet_") as out:
             report = run("droplet_3d.json", 4, out)
         self.assertEqual(report["status"], "complete")
         frames = [{r["name"]: r for r in f["regions"]} for f in report["frames"]]
-        liquid = [f["bath"]["volume"] + f["droplet"]["volume"] for f in frames]
-        heights = [f["droplet"]["centroid"][1] for f in frames]
-        print("droplet: centroid y (mm) " + " ".join(f"{1e3 * y:.2f}" for y in heights)
+        liquid = [sum(r["volume"] for r in f.values() if r["phase"] == "liquid") for f in frames]
+        merges = [(f["frame"], e["regions"]) for f in report["frames"] for e in f["events"]
+                  if e["kind"] == "merge"]
+        print("droplet: centroid y (mm) " + " ".join(
+                  f"{1e3 * f['droplet']['centroid'][1]:.2f}" if "droplet" in f else "merged"
+                  for f in frames)
               + "; liquid volume vs frame 1 " + " ".join(f"{v / liquid[0] - 1:+.2%}" for v in liquid)
+              + "; merges " + str(merges)
               + "; substeps " + " ".join(str(f["substeps"]) for f in report["frames"]))
-        # Measured when written: 21.37, 13.71, 13.54, 14.36 mm (released at 28 mm, the bath at
-        # 15 mm); liquid +0.72%, +0.52%, +0.46% after frame 1; substeps 29, 32, 41, 39.
-        self.assertLess(heights[1], heights[0] - 0.005)  # it fell onto the bath
+        # Measured when written (2-core VM): the droplet merges in frame 2; liquid +0.36%,
+        # +0.51%, +0.53% after frame 1 (before the topology stage, falling past the bath's
+        # surface without merging: +0.72%, +0.52%, +0.46%).
+        self.assertEqual(len(merges), 1)
+        self.assertEqual(merges[0][1], ["bath", "droplet"])
+        self.assertIn(merges[0][0], (2, 3, 4))
+        self.assertNotIn("droplet", frames[-1])
         for v in liquid:
             self.assertLess(abs(v / liquid[0] - 1), 0.02)
 

@@ -207,8 +207,10 @@ def compare(expected_grids, expected_info, grids, info):
         for region in names:
             bad, largest = [], (0.0, 0)
             for frame, (o, n) in enumerate(zip(old_v, new_v), 1):
-                if region not in o or region not in n:
+                if (region in o) != (region in n):  # one run has the region, the other not
                     bad.append((frame, float("inf"), o.get(region), n.get(region)))
+                    continue
+                if region not in o:  # not yet split off, or merged away, in both
                     continue
                 rel = abs(n[region] - o[region]) / max(abs(o[region]), 1e-300)
                 worst["volume_rel"] = max(worst["volume_rel"], rel)

@@ -77,6 +77,19 @@ def circle(name, centre, radius):
             "shape": {"type": "circle", "center": list(centre), "radius": radius}}
 
 
+def family_volumes(rows, report):
+    """Volume per scene region of a frame's rows, the regions split from it included (the
+    topology stage makes a bubble's pieces regions of their own, docs/method.md §6)."""
+    parent = {r["name"]: r.get("parent") for f in report["frames"] for r in f["regions"]}
+    volumes = {}
+    for r in rows:
+        name = r["name"]
+        while parent.get(name):
+            name = parent[name]
+        volumes[name] = volumes.get(name, 0.0) + r["volume"]
+    return volumes
+
+
 class Extremes(unittest.TestCase):
     def setUp(self):
         self._tmp = tempfile.TemporaryDirectory(prefix="bubblesim_extremes_")
@@ -109,8 +122,8 @@ class Extremes(unittest.TestCase):
         for row in report["frames"]:
             self.assertIn(row["dt_limit"], DT_LIMITS)
             self.assertGreaterEqual(row["substeps"], 1)
-        first = {r["name"]: r["volume"] for r in report["frames"][0]["regions"]}
-        last = {r["name"]: r["volume"] for r in report["frames"][-1]["regions"]}
+        first = family_volumes(report["frames"][0]["regions"], report)
+        last = family_volumes(report["frames"][-1]["regions"], report)
         names = regions or [r["name"] for r in doc["regions"]]
         for name in names:
             self.assertGreater(first[name], 0, name)

@@ -20,8 +20,8 @@ TEST(TestRunReport, RewritesACompleteDocumentPerFrame) {
   r.substeps = 3;
   r.dt_limit = "capillary";
   r.stages = {{"projection", 0.004}};
-  r.regions = {{0, "air", "gas", 0.75, {0.5, 0.8}, {0.0, 0.0}, 0.0},
-               {1, "bath", "liquid", 0.25, {0.5, 0.1}, {0.0, 0.1}, 2.0}};
+  r.regions = {{0, "air", "gas", 0.75, {0.5, 0.8}, {0.0, 0.0}, 0.0, {}},
+               {1, "bath", "liquid", 0.25, {0.5, 0.1}, {0.0, 0.1}, 2.0, {}}};
   r.file = folder + "/frame.0001.vdb";
   report.reserveRoom();
   report.addFrame(r);

@@ -157,12 +157,47 @@ TEST(TestSceneParser, CircleIsTwoDimensional) {
 }
 
 TEST(TestSceneParser, BlocksOfLaterStagesAreNotSupportedYet) {
-  for (const char* key : {"interfacial_flow", "emitters", "events"}) {
+  for (const char* key : {"interfacial_flow", "emitters"}) {
     json doc = bubbleScene2D();
     doc[key] = json::object();
     EXPECT_EQ(errorPointer(doc), std::string("/") + key);
     EXPECT_NE(errorText(doc).find("not supported yet"), std::string::npos);
   }
+}
+
+// /events: two region names of the scene, a frame of the run; sorted by frame.
+TEST(TestSceneParser, EventsNameRegionsAndFramesOfTheScene) {
+  json doc = bubbleScene2D();
+  doc["time"] = {{"frames", 5}};
+  doc["events"] = json::parse(R"([{"frame": 4, "merge": ["bubble", "water"]},
+                                  {"frame": 2, "merge": ["water", "bubble"]}])");
+  EXPECT_EQ(errorPointer(doc), "/events/0/merge");  // a gas region and a liquid one
+  doc["regions"].push_back(json::parse(R"({"name": "drop", "phase": "water",
+      "shape": {"type": "circle", "center": [0.8, 0.8], "radius": 0.05}})"));
+  doc["events"] = json::parse(R"([{"frame": 4, "merge": ["drop", "water"]},
+                                  {"frame": 2, "merge": ["water", "drop"]}])");
+  const Scene scene = parseScene(doc, "t");
+  ASSERT_EQ(scene.events.size(), 2u);
+  EXPECT_EQ(scene.events[0].frame, 2);
+  EXPECT_EQ(scene.events[0].pointer, "/events/1");
+  EXPECT_EQ(scene.events[1].merge[0], "drop");
+  doc["events"][0]["frame"] = 6;
+  EXPECT_EQ(errorPointer(doc), "/events/0/frame");
+  doc["events"][0]["frame"] = 0;
+  EXPECT_EQ(errorPointer(doc), "/events/0/frame");
+  doc["events"][0]["frame"] = 3;
+  doc["events"][0]["merge"] = {"drop", "nothing"};
+  EXPECT_EQ(errorPointer(doc), "/events/0/merge/1");
+  doc["events"][0]["merge"] = {"drop", "drop"};
+  EXPECT_EQ(errorPointer(doc), "/events/0/merge");
+  doc["events"][0]["merge"] = {"drop"};
+  EXPECT_EQ(errorPointer(doc), "/events/0/merge");
+  doc["regions"].push_back(json::parse(R"({"name": "other", "phase": "air",
+      "shape": {"type": "circle", "center": [0.2, 0.2], "radius": 0.05}})"));
+  doc["events"][0]["merge"] = {"bubble", "other"};
+  EXPECT_NO_THROW(parseScene(doc, "t"));
+  doc["events"][0] = {{"frame", 3}, {"merge", {"bubble", "other"}}, {"burst", true}};
+  EXPECT_EQ(errorPointer(doc), "/events/0/burst");
 }
 
 TEST(TestSceneParser, ParticleOutputNeedsTheMlslsTracker) {

@@ -1,0 +1,35 @@
+// \brief The connected pieces of each region (docs/method.md §6): face-connected sets of cells
+// with the same χ_G, the ambient region excluded (it is everything else and never splits).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/grid/field.h"
+
+namespace bubblesim::cpu {
+
+struct RegionComponents {
+  std::vector<std::int32_t> label;  // per cell: its piece, -1 in the ambient region
+  std::vector<std::int32_t> region;  // per piece: its region id
+  std::vector<std::size_t> cells;    // per piece: its cell count
+  // The pieces of region `id`, largest first (ties: the lower label).
+  std::vector<std::int32_t> piecesOf(std::int32_t id) const;
+};
+
+// One breadth-first pass over the grid (cells of χ_G = 0 skipped).
+template <int D>
+RegionComponents labelRegionComponents(const Field<std::int32_t, D>& chi);
+
+// Calls f(neighbour's linear index) for each face neighbour of cell c inside the grid.
+template <int D, typename F>
+void forEachFaceNeighbour(const Grid<D>& grid, const Index<D>& c, F&& f) {
+  for (int a = 0; a < D; ++a)
+    for (int step : {-1, 1}) {
+      Index<D> n = c;
+      n[a] += step;
+      if (n[a] >= 0 && n[a] < grid.resolution()[a]) f(grid.cellLinear(n));
+    }
+}
+
+}  // namespace bubblesim::cpu

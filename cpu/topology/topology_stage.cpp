@@ -1,0 +1,115 @@
+#include "cpu/topology/topology_stage.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "core/sim/state_bytes.h"
+#include "cpu/topology/region_components.h"
+#include "cpu/topology/region_merge.h"
+#include "cpu/topology/region_split.h"
+#include "cpu/tracking/levelset_tracker.h"
+
+namespace bubblesim::cpu {
+
+namespace {
+
+// The scene region a region descends from by splits.
+int sceneAncestor(const RegionTable& table, int id) {
+  while (table[id].parent >= 0) id = table[id].parent;
+  return id;
+}
+
+}  // namespace
+
+template <int D>
+void Topology<D>::initialize(SimState<D>& state) {
+  for (const auto& pair : touchingLiquids(state.interfaces)) initial_contacts_.insert(pair);
+}
+
+template <int D>
+void Topology<D>::run(SimState<D>& state, double dt) {
+  std::vector<TopologyEvent> events;
+  fireScriptedMerges(state, events);
+  if (!events.empty()) projectOverlapsAndRebuild(state.interfaces);
+  if (settings_.merge_liquids) mergeTouchingLiquids(state, events);
+  if (settings_.split) splitPieces(state, events);
+  if (!events.empty()) {
+    projectOverlapsAndRebuild(state.interfaces);
+    // What the tracker and the flow cached for this substep describes the old regions.
+    state.particle_curvature_substep = -1;
+    state.face_density_substep = -1;
+    for (TopologyEvent& e : events) e.time = state.time + dt;
+    state.topology_events.insert(state.topology_events.end(), events.begin(), events.end());
+  }
+  const auto& rows = state.interfaces.table.rows();
+  diagnostics_ = {{"regions", static_cast<double>(std::count_if(
+                                  rows.begin(), rows.end(), [](const RegionInfo& r) { return r.active(); }))}};
+}
+
+template <int D>
+void Topology<D>::fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events) {
+  const RegionTable& table = state.interfaces.table;
+  for (std::size_t i = 0; i < events_.size(); ++i) {
+    if (fired_[i] || events_[i].frame != state.frame + 1) continue;
+    fired_[i] = 1;
+    int a = table.survivorOf(table.find(events_[i].merge[0]));
+    int b = table.survivorOf(table.find(events_[i].merge[1]));
+    if (a == b) continue;  // already one region
+    if (a > b) std::swap(a, b);
+    events.push_back(mergeRegions(state, a, b, events_[i].pointer));
+  }
+}
+
+template <int D>
+void Topology<D>::mergeTouchingLiquids(SimState<D>& state,
+                                       std::vector<TopologyEvent>& events) const {
+  for (;;) {
+    const std::vector<std::pair<int, int>> pairs = touchingLiquids(state.interfaces);
+    if (pairs.empty()) return;
+    const RegionTable& table = state.interfaces.table;
+    bool merged = false;
+    for (auto [a, b] : pairs) {
+      const int first = sceneAncestor(table, a), second = sceneAncestor(table, b);
+      if (initial_contacts_.count({std::min(first, second), std::max(first, second)})) continue;
+      a = table.survivorOf(a);
+      b = table.survivorOf(b);
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      events.push_back(mergeRegions(state, a, b, "liquids in contact"));
+      merged = true;
+    }
+    if (!merged) return;
+    projectOverlapsAndRebuild(state.interfaces);
+  }
+}
+
+template <int D>
+void Topology<D>::splitPieces(SimState<D>& state, std::vector<TopologyEvent>& events) const {
+  const RegionComponents components = labelRegionComponents(state.interfaces.chi);
+  const int regions = state.interfaces.table.size();  // rows added below are whole already
+  std::vector<int> pieces(static_cast<std::size_t>(regions), 0);
+  for (std::int32_t r : components.region) ++pieces[static_cast<std::size_t>(r)];
+  for (int id = 1; id < regions; ++id)
+    if (pieces[static_cast<std::size_t>(id)] > 1)
+      splitRegion(state, id, components, components.piecesOf(id), settings_.min_fragment_cells,
+                  events);
+}
+
+template <int D>
+void Topology<D>::saveState(std::vector<char>& out) const {
+  state_bytes::putVector(out, fired_);
+}
+
+template <int D>
+void Topology<D>::loadState(const SimState<D>&, const char*& p, const char* end) {
+  std::vector<char> fired;
+  state_bytes::getVector(p, end, fired);
+  if (fired.size() != events_.size())
+    throw StateFormatError("topology: saved for another number of /events");
+  fired_ = std::move(fired);
+}
+
+template class Topology<2>;
+template class Topology<3>;
+
+}  // namespace bubblesim::cpu

@@ -1,0 +1,45 @@
+// \brief Stage "topology" (docs/method.md §6, the paper's §4 topology step), after the tracker has
+// rebuilt χ_G: the scripted merges due (/events), liquids of one phase that touch merge, and the
+// connected pieces of each region become regions (or are removed, if smaller than
+// /method/topology/min_fragment_cells). Every change is a TopologyEvent in the frame's report.
+// When nothing changes it labels the pieces and looks for liquid contacts, and writes nothing.
+#pragma once
+
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/scene/scene.h"
+#include "core/sim/stage.h"
+
+namespace bubblesim::cpu {
+
+template <int D>
+class Topology : public Stage<D> {
+ public:
+  Topology(const TopologySpec& settings, std::vector<EventSpec> events)
+      : settings_(settings), events_(std::move(events)), fired_(events_.size(), 0) {}
+  std::string name() const override { return "topology"; }
+  // Notes the liquid regions of one phase that touch at the start: a marker region inside a
+  // liquid of its own phase (the vortex's disk) is a scene's choice, not a contact to merge.
+  void initialize(SimState<D>& state) override;
+  void run(SimState<D>& state, double dt) override;
+  std::map<std::string, double> diagnostics() const override { return diagnostics_; }
+  // Which scripted events have fired.
+  void saveState(std::vector<char>& out) const override;
+  void loadState(const SimState<D>& state, const char*& p, const char* end) override;
+
+ private:
+  // The scripted merges of the frame being advanced that have not fired yet.
+  void fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events);
+  void mergeTouchingLiquids(SimState<D>& state, std::vector<TopologyEvent>& events) const;
+  void splitPieces(SimState<D>& state, std::vector<TopologyEvent>& events) const;
+
+  TopologySpec settings_;
+  std::vector<EventSpec> events_;
+  std::vector<char> fired_;
+  std::set<std::pair<int, int>> initial_contacts_;  // scene region ids, a < b
+  std::map<std::string, double> diagnostics_;
+};
+
+}  // namespace bubblesim::cpu

@@ -1,0 +1,188 @@
+// The topology stage (cpu/topology/, docs/method.md §6) on small scenes of the real pipeline,
+// both trackers: a region of two pieces splits, a fragment under min_fragment_cells is removed, a
+// droplet that meets its bath merges, a scripted event merges two bubbles or bursts one, and a
+// checkpoint taken after a split resumes with the same regions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "apps/pipeline/stage_factory.h"
+#include "core/regions/region_statistics.h"
+#include "core/scene/scene_parser.h"
+
+namespace bubblesim {
+namespace {
+
+using json = nlohmann::json;
+
+json circle(double x, double y, double r) {
+  return {{"type", "circle"}, {"center", {x, y}}, {"radius", r}};
+}
+
+// Air regions in water, 32² of a unit box, weak gravity, 2 frames at 24 fps.
+json bubbleScene(const std::string& tracker, const json& regions) {
+  return {{"dimension", 2},
+          {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
+          {"time", {{"fps", 24}, {"frames", 2}}},
+          {"gravity", {0.0, -0.5}},
+          {"phases",
+           {{"water", {{"kind", "liquid"}, {"density", 1000}}},
+            {"air", {{"kind", "gas"}, {"density", 1}}}}},
+          {"ambient", {{"name", "pool"}, {"phase", "water"}}},
+          {"regions", regions},
+          {"method", {{"tracker", tracker}}}};
+}
+
+struct TopologyRun {
+  explicit TopologyRun(json doc) : scene(parseScene(std::move(doc), "t")), pipeline(scene, Device::kCpu) {}
+  FrameStats frame() { return pipeline.simulation.advanceFrame(); }
+  const SimState<2>& state() const { return pipeline.simulation.state(); }
+  const RegionTable& table() const { return state().interfaces.table; }
+  double volume(int id) const {
+    return regionStatistics(state().interfaces, state().velocity)[static_cast<std::size_t>(id)].volume;
+  }
+  Scene scene;
+  Pipeline<2> pipeline;
+};
+
+class TestTopology : public ::testing::TestWithParam<std::string> {};
+
+// One region given as two circles far apart: the first substep makes the smaller one a region
+// of its own, named after the first, with its share of the rest volume and its own particles.
+TEST_P(TestTopology, APieceOfARegionBecomesARegion) {
+  TopologyRun run(bubbleScene(GetParam(),
+                      json::array({{{"name", "pair"}, {"phase", "air"},
+                                    {"shape", {{"type", "union"},
+                                               {"shapes", {circle(0.3, 0.5, 0.15), circle(0.72, 0.5, 0.1)}}}}}})));
+  const double rest = run.table()[1].rest_volume;
+  const FrameStats stats = run.frame();
+  ASSERT_EQ(stats.events.size(), 1u);
+  EXPECT_EQ(stats.events[0].kind, TopologyKind::kSplit);
+  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
+  ASSERT_EQ(run.table().size(), 3);
+  EXPECT_EQ(run.table()[2].name, "pair.1");
+  EXPECT_EQ(run.table()[2].parent, 1);
+  EXPECT_NEAR(run.table()[1].rest_volume + run.table()[2].rest_volume, rest, 1e-12 * rest);
+  EXPECT_NEAR(run.table()[2].rest_volume / rest, 0.01 / (0.0225 + 0.01), 0.03);
+  EXPECT_NEAR(run.volume(2) / run.table()[2].rest_volume, 1.0, 0.01);
+  EXPECT_NEAR(run.volume(1) / run.table()[1].rest_volume, 1.0, 0.01);
+  // Each keeps its side of the box: centroids at the circles' x.
+  const auto rows = regionStatistics(run.state().interfaces, run.state().velocity);
+  EXPECT_NEAR(rows[1].centroid[0], 0.3, 0.01);
+  EXPECT_NEAR(rows[2].centroid[0], 0.72, 0.01);
+  if (GetParam() == "mlsls") {
+    for (int id : {1, 2}) {
+      const ParticleSet<2>& set = run.state().particles[static_cast<std::size_t>(id)];
+      ASSERT_FALSE(set.empty());
+      for (const Vec<2>& x : set.position) EXPECT_EQ(x[0] < 0.5, id == 1);
+    }
+  }
+  EXPECT_TRUE(run.frame().events.empty());  // two regions of one piece each: nothing more
+}
+
+// A piece of one cell is not resolved: it goes, its volume is in the event, no region is made.
+TEST_P(TestTopology, AFragmentUnderTheThresholdIsRemoved) {
+  TopologyRun run(bubbleScene(GetParam(),
+                      json::array({{{"name", "b"}, {"phase", "air"},
+                                    {"shape", {{"type", "union"},
+                                               {"shapes", {circle(0.4, 0.5, 0.15),
+                                                           circle(0.8 - 1.0 / 64, 0.5 + 1.0 / 64, 0.02)}}}}}})));
+  const FrameStats stats = run.frame();
+  ASSERT_FALSE(stats.events.empty());
+  EXPECT_EQ(stats.events[0].kind, TopologyKind::kRemove);
+  EXPECT_GT(stats.events[0].volumes[0], 0.0);
+  EXPECT_LT(stats.events[0].volumes[0], 2.0 / (32 * 32));
+  EXPECT_EQ(run.table().size(), 2);
+  const auto rows = regionStatistics(run.state().interfaces, run.state().velocity);
+  EXPECT_NEAR(rows[1].centroid[0], 0.4, 0.01);
+}
+
+// Two bubbles side by side merge at frame 2 (/events/0): one region with both volumes, the
+// other keeps its row, merged into the first; it leaves the frame's regions.
+TEST_P(TestTopology, AScriptedMergeJoinsTwoBubbles) {
+  json doc = bubbleScene(GetParam(), json::array({{{"name", "left"}, {"phase", "air"},
+                                                    {"shape", circle(0.37, 0.5, 0.12)}},
+                                                   {{"name", "right"}, {"phase", "air"},
+                                                    {"shape", circle(0.63, 0.5, 0.12)}}}));
+  doc["events"] = json::parse(R"([{"frame": 2, "merge": ["right", "left"]}])");
+  TopologyRun run(doc);
+  EXPECT_TRUE(run.frame().events.empty());
+  const double before = run.volume(1) + run.volume(2);
+  const FrameStats stats = run.frame();
+  ASSERT_EQ(stats.events.size(), 1u);
+  EXPECT_EQ(stats.events[0].kind, TopologyKind::kMerge);
+  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
+  EXPECT_EQ(stats.events[0].reason, "/events/0");
+  EXPECT_EQ(run.table()[2].merged_into, 1);
+  EXPECT_FALSE(run.table()[2].active());
+  EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005);
+  EXPECT_EQ(run.volume(2), 0.0);
+  if (GetParam() == "mlsls") {
+    EXPECT_TRUE(run.state().particles[2].empty());
+  }
+}
+
+// A droplet released above its bath falls in and merges. One substep per frame (fps 500), so
+// that the liquid volume is compared through the substep of the merge: conserved to 0.5%.
+TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
+  json doc = {{"dimension", 2},
+              {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
+              {"time", {{"fps", 500}, {"frames", 200}}},
+              {"phases",
+               {{"water", {{"kind", "liquid"}, {"density", 1000}}},
+                {"air", {{"kind", "gas"}, {"density", 1}}}}},
+              {"ambient", {{"name", "air"}, {"phase", "air"}}},
+              {"regions",
+               {{{"name", "bath"}, {"phase", "water"},
+                 {"shape", {{"type", "halfspace"}, {"point", {0, 0.3}}, {"normal", {0, 1}}}}},
+                {{"name", "drop"}, {"phase", "water"}, {"shape", circle(0.5, 0.45, 0.08)}}}},
+              {"method", {{"tracker", GetParam()}}}};
+  TopologyRun run(doc);
+  double before = 0.0;
+  int merged_at = 0;
+  for (int f = 1; f <= 200 && merged_at == 0; ++f) {
+    before = run.volume(1) + run.volume(2);
+    const FrameStats stats = run.frame();
+    ASSERT_EQ(stats.substeps, 1);
+    for (const TopologyEvent& e : stats.events)
+      if (e.kind == TopologyKind::kMerge) {
+        EXPECT_EQ(e.regions, (std::vector<int>{1, 2}));
+        EXPECT_EQ(e.reason, "liquids in contact");
+        merged_at = f;
+      }
+  }
+  ASSERT_GT(merged_at, 0) << "the drop never reached the bath";
+  EXPECT_FALSE(run.table()[2].active());
+  std::printf("%s: the drop merged in frame %d; liquid volume through that substep %+.3f%%\n",
+              GetParam().c_str(), merged_at, 100.0 * (run.volume(1) / before - 1.0));
+  EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005) << "frame " << merged_at;
+}
+
+// A checkpoint after a split holds the new region: a fresh pipeline resumes from it and the next
+// frame is the same, bit for bit.
+TEST_P(TestTopology, ACheckpointAfterASplitResumes) {
+  const json doc = bubbleScene(GetParam(),
+                               json::array({{{"name", "pair"}, {"phase", "air"},
+                                             {"shape", {{"type", "union"},
+                                                        {"shapes", {circle(0.3, 0.5, 0.15), circle(0.72, 0.5, 0.1)}}}}}}));
+  TopologyRun first(doc);
+  first.frame();
+  ASSERT_EQ(first.table().size(), 3);
+  const std::vector<char> saved = first.pipeline.simulation.saveState();
+  TopologyRun second(doc);
+  second.pipeline.simulation.loadState(saved);
+  ASSERT_EQ(second.table().size(), 3);
+  EXPECT_EQ(second.table()[2].name, "pair.1");
+  EXPECT_EQ(second.table()[2].rest_volume, first.table()[2].rest_volume);
+  first.frame();
+  second.frame();
+  for (int id = 0; id < 3; ++id) EXPECT_EQ(first.volume(id), second.volume(id)) << id;
+}
+
+INSTANTIATE_TEST_SUITE_P(BothTrackers, TestTopology, ::testing::Values("mlsls", "levelset"),
+                         [](const auto& tracker) { return tracker.param; });
+
+}  // namespace
+}  // namespace bubblesim
