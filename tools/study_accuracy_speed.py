@@ -288,9 +288,10 @@ def extremes_scene(run):
 
 
 def extremes_error(run, report):
-    """Largest volume drift of a non-ambient region between the first and the last frame."""
-    first = {r["name"]: r["volume"] for r in report["frames"][0]["regions"]}
-    last = {r["name"]: r["volume"] for r in report["frames"][-1]["regions"]}
+    """Largest volume drift of a non-ambient region between the first and the last frame (with
+    the regions split from it)."""
+    first = study_common.family_volumes(report["frames"][0]["regions"], report)
+    last = study_common.family_volumes(report["frames"][-1]["regions"], report)
     drift = max(abs(last[n] / first[n] - 1) for n in first if n != "pool")
     return {"error": drift, "area_change": drift}
 

@@ -1,4 +1,5 @@
-"""What the study scripts of tools/ share: a timed run of the binary and the machine line."""
+"""What the study scripts of tools/ share: a timed run of the binary, the machine line and the
+volume of a scene region with its split-off pieces."""
 import os
 import platform
 import subprocess
@@ -27,3 +28,17 @@ def machine_description():
     except (OSError, StopIteration):
         pass
     return f"{os.cpu_count()}-core {model}, CPU backend"
+
+
+def family_volumes(rows, report):
+    """Volume per scene region of one frame's report rows, with the regions split from it
+    (the topology stage names them <region>.<n> and gives each a "parent", docs/method.md §4 step 4):
+    the volume of what the scene called that region, wherever its pieces went."""
+    parent = {r["name"]: r.get("parent") for f in report["frames"] for r in f["regions"]}
+    volumes = {}
+    for r in rows:
+        name = r["name"]
+        while parent.get(name):
+            name = parent[name]
+        volumes[name] = volumes.get(name, 0.0) + r["volume"]
+    return volumes

@@ -96,7 +96,7 @@ void printSceneSummary(const Scene& scene, std::ostream& out, double max_memory)
       << scene.method.pressure_tolerance << ", narrow band " << scene.method.band_cells
       << " cells\n";
   // Regions of one liquid phase (a drop above its bath) merge where they come to touch, unless
-  // the scene turns that rule off (docs/method.md §6).
+  // the scene turns that rule off (docs/method.md §4 step 4).
   for (std::size_t p = 0; p < scene.phases.size() && !scene.method.topology.merge_liquids; ++p) {
     if (scene.phases[p].kind != PhaseKind::kLiquid) continue;
     std::vector<std::string> names;

@@ -57,8 +57,8 @@ struct FrameRecord {
   std::string dt_limit;
   std::map<std::string, double> stages;
   std::map<std::string, double> diagnostics;  // e.g. "projection.pressure_iterations"
-  std::vector<RegionVolume> regions;  // the regions that exist at the frame's end
-  std::vector<EventRecord> events;    // the frame's topology events, in order
+  std::vector<RegionVolume> regions;          // the regions that exist at the frame's end
+  std::vector<EventRecord> events;            // the frame's topology events, in order
   FrameMemory memory;
   std::string file;            // empty when the frame was simulated but not written (--frames)
   std::string particles_file;  // empty unless output.grids.particles

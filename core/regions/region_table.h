@@ -17,9 +17,9 @@ struct RegionInfo {
   double density = 0.0;
   double viscosity = 0.0;
   double rest_volume = 0.0;  // V0 for volume control (Kim et al. 2007), from the initial state
-  // Topology (docs/method.md §6): the region this one split from (-1 for the scene's regions)
-  // and the one it merged into (-1 while it exists; a merged region keeps its row, so that ids
-  // never change).
+  // Topology (docs/method.md §4 step 4): the region this one split from (-1 for the scene's
+  // regions) and the one it merged into (-1 while it exists; a merged region keeps its row, so that
+  // ids never change).
   int parent = -1;
   int merged_into = -1;
   bool active() const { return merged_into < 0; }

@@ -1,5 +1,5 @@
-// \brief A change of the region table (docs/method.md §6, the paper's §4 topology step): a region
-// split into its connected pieces, two regions merged into one, or an unresolved fragment
+// \brief A change of the region table (docs/method.md §4 step 4, the paper's §4 topology step): a
+// region split into its connected pieces, two regions merged into one, or an unresolved fragment
 // removed. The topology stage records each; the run report lists a frame's events.
 #pragma once
 

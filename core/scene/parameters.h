@@ -65,8 +65,10 @@ struct Parameter {
   // [lo, hi] as a physical range in SI units: beyond it the solve's arithmetic loses its meaning
   // (a density of 1e-300 or a gravity of 1e300 ran into NaN residuals instead of a message).
   constexpr Parameter physical(double lo, double hi, bool open_below = false) const {
-    return (open_below ? above(lo) : atLeast(lo)).atMost(hi).asInterval(
-        " (a physical range in SI units; beyond it the solve's numbers lose their meaning)");
+    return (open_below ? above(lo) : atLeast(lo))
+        .atMost(hi)
+        .asInterval(
+            " (a physical range in SI units; beyond it the solve's numbers lose their meaning)");
   }
   constexpr Parameter withNote(const char* range_note) const {
     Parameter p = *this;
@@ -114,20 +116,16 @@ inline constexpr Parameter kQuality =
         .defaultsTo("production")
         .oneOf(kQualityNames);
 inline constexpr Parameter kSurfaceTension =
-    declare("/surface_tension", T::kNumber, "gamma_0, N/m")
-        .defaultsTo(0.0)
-        .physical(0, 1e6);
+    declare("/surface_tension", T::kNumber, "gamma_0, N/m").defaultsTo(0.0).physical(0, 1e6);
 inline constexpr Parameter kGravity =
-    declare("/gravity/*", T::kNumber, "gravity component, m/s^2")
-        .physical(-1e6, 1e6);
+    declare("/gravity/*", T::kNumber, "gravity component, m/s^2").physical(-1e6, 1e6);
 inline constexpr Parameter kRegions =
     declare("/regions", T::kArray, "regions 1, 2, ... (region 0 is the ambient)").defaultsTo("[]");
 
 // Domain. More than 1e9 cells along one axis would overflow int (and no machine holds such a
 // grid).
 inline constexpr Parameter kDomainSize =
-    declare("/domain/size/*", T::kNumber, "edge length, m")
-        .physical(1e-9, 1e9);
+    declare("/domain/size/*", T::kNumber, "edge length, m").physical(1e-9, 1e9);
 // One integer: cells along x (the parser checks each axis's cells against kResolutionPerAxis).
 inline constexpr Parameter kResolution =
     declareInteger("/domain/resolution", "cells along x").atLeast(1);
@@ -153,8 +151,7 @@ inline constexpr Parameter kMaxSubsteps =
 
 // Phases and regions.
 inline constexpr Parameter kDensity =
-    declare("/phases/*/density", T::kNumber, "density, kg/m^3")
-        .physical(1e-6, 1e8);
+    declare("/phases/*/density", T::kNumber, "density, kg/m^3").physical(1e-6, 1e8);
 inline constexpr Parameter kViscosity =
     declare("/phases/*/viscosity", T::kNumber, "dynamic viscosity, Pa s; 0 = inviscid")
         .defaultsTo(0.0)
@@ -234,11 +231,13 @@ inline constexpr Parameter kVolumeCorrection =
     declare("/method/mlsls/volume_correction", T::kBoolean,
             "particles moved along their normals to the region's rest volume")
         .defaultsTo(0.0);
-// Topology (docs/method.md §6): pieces of a region become regions, pieces under
+// Topology (docs/method.md §4 step 4): pieces of a region become regions, pieces under
 // min_fragment_cells cells are removed as unresolved, liquids of one phase merge on contact.
+// split is opt-in: a filament the mlsls particles still resolve breaks into pieces of χ_G (the
+// vortex in a box lost a third of its area at 64² with it on, docs/validation.md).
 inline constexpr Parameter kTopologySplit =
     declare("/method/topology/split", T::kBoolean, "connected pieces of a region become regions")
-        .defaultsTo(1);
+        .defaultsTo(0.0);
 inline constexpr Parameter kMinFragmentCells =
     declareInteger("/method/topology/min_fragment_cells",
                    "a smaller piece is removed as unresolved, not made a region")

@@ -90,7 +90,7 @@ struct VelocitySpec {
   std::optional<VelocityFieldSpec> initial;
 };
 
-// Topology changes (docs/method.md §6).
+// Topology changes (docs/method.md §4 step 4).
 struct TopologySpec {
   bool split = param::kTopologySplit.number != 0.0;
   int min_fragment_cells = static_cast<int>(param::kMinFragmentCells.number);

@@ -36,7 +36,8 @@ void requirePortableName(const std::string& value, const std::string& pointer) {
   if (value.empty()) throw SceneError(pointer, "must not be empty");
   // A scene's name is a folder (out/<name>) and a prefix of file names: "." and ".." name folders.
   if (value.find_first_not_of('.') == std::string::npos)
-    throw SceneError(pointer, "\"" + value + "\" names a folder, not a scene; use a letter or digit");
+    throw SceneError(pointer,
+                     "\"" + value + "\" names a folder, not a scene; use a letter or digit");
   for (char c : value) {
     if (!isPortableChar(c))
       throw SceneError(pointer, "\"" + value + "\" may use only letters, digits, '_', '-' and '.'");
@@ -138,9 +139,9 @@ void parseDomain(JsonObject o, int d, DomainSpec& domain) {
                          std::string("gives more than 1e9 cells along ") + kAxisNames[a]);
       if (std::abs(n - std::round(n)) > 1e-6 * n)
         throw SceneError(o.pointerOf("resolution"),
-                         "size along " + std::string(kAxisNames[a]) + " (" +
-                             numberText(size[a]) + ") is not a whole number of cells of dx = " +
-                             numberText(dx) + "; give the resolution per axis or change size");
+                         "size along " + std::string(kAxisNames[a]) + " (" + numberText(size[a]) +
+                             ") is not a whole number of cells of dx = " + numberText(dx) +
+                             "; give the resolution per axis or change size");
       cells[static_cast<std::size_t>(a)] = static_cast<int>(std::round(n));
     }
     res = cells;
@@ -279,7 +280,8 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
                                                  std::to_string(scene.time.frames) + ")");
     json& names = e.array("merge");
     if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
-      throw SceneError(e.pointerOf("merge"), "must be two region names, e.g. [\"bubble_a\", \"bubble_b\"]");
+      throw SceneError(e.pointerOf("merge"),
+                       "must be two region names, e.g. [\"bubble_a\", \"bubble_b\"]");
     for (std::size_t k = 0; k < 2; ++k) {
       event.merge[k] = names[k].get<std::string>();
       bool known = event.merge[k] == scene.ambient.name;
@@ -291,15 +293,17 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
     if (event.merge[0] == event.merge[1])
       throw SceneError(e.pointerOf("merge"), "names the same region twice");
     auto kindOf = [&](const std::string& region) {
-      const RegionSpec& spec = region == scene.ambient.name
-                                   ? scene.ambient
-                                   : *std::find_if(scene.regions.begin(), scene.regions.end(),
-                                                   [&](const RegionSpec& r) { return r.name == region; });
+      const RegionSpec& spec =
+          region == scene.ambient.name
+              ? scene.ambient
+              : *std::find_if(scene.regions.begin(), scene.regions.end(),
+                              [&](const RegionSpec& r) { return r.name == region; });
       return scene.phases[static_cast<std::size_t>(spec.phase)].kind;
     };
     if (kindOf(event.merge[0]) != kindOf(event.merge[1]))
-      throw SceneError(e.pointerOf("merge"), "names a gas region and a liquid one: only regions "
-                                             "of one kind merge (a bubble bursts into gas)");
+      throw SceneError(e.pointerOf("merge"),
+                       "names a gas region and a liquid one: only regions "
+                       "of one kind merge (a bubble bursts into gas)");
     e.rejectUnknownKeys();
     events.push_back(std::move(event));
   }

@@ -51,7 +51,8 @@ template <int D>
 const std::vector<double>& faceDensities(SimState<D>& state, int axis) {
   if (state.face_density_substep != state.substep) {
     for (int a = 0; a < D; ++a)
-      fillFaceDensity(state.interfaces, state.grid, a, state.face_density[static_cast<std::size_t>(a)]);
+      fillFaceDensity(state.interfaces, state.grid, a,
+                      state.face_density[static_cast<std::size_t>(a)]);
     state.face_density_substep = state.substep;
   }
   return state.face_density[static_cast<std::size_t>(axis)];

@@ -200,7 +200,8 @@ void getMac(const char*& p, const char* end, MacField<D>& u, const char* what) {
 }
 
 // The rows saveState wrote: the scene's regions (the names must match) and those the topology
-// stage added since (docs/method.md §6), re-added in their order so that ids and names agree.
+// stage added since (docs/method.md §4 step 4), re-added in their order so that ids and names
+// agree.
 void loadRegionTable(const char*& p, const char* end, RegionTable& table) {
   const int rows = get<std::int32_t>(p, end);
   if (rows < table.size() || rows > (1 << 24))

@@ -79,6 +79,29 @@ std::string trackerStage(StageId id, const Scene& scene, const SceneNeeds& needs
   return "";
 }
 
+// Two regions (the ambient included) of one liquid phase: liquid contact can merge them.
+bool sharesALiquid(const Scene& scene) {
+  for (int a = 0; a < scene.regionCount(); ++a)
+    for (int b = a + 1; b < scene.regionCount(); ++b)
+      if (scene.region(a).phase == scene.region(b).phase &&
+          scene.phaseOf(a).kind == PhaseKind::kLiquid)
+        return true;
+  return false;
+}
+
+// The topology stage runs where one of its rules can act (docs/method.md §4 step 4).
+std::string topologyStage(StageId, const Scene& scene, const SceneNeeds& needs) {
+  const TopologySpec& t = scene.method.topology;
+  if (!needs.track) return "";
+  std::string what;
+  for (const auto& [on, rule] :
+       {std::pair{t.split, "pieces of a region become regions"},
+        std::pair{t.merge_liquids && sharesALiquid(scene), "regions of one liquid merge on contact"},
+        std::pair{!scene.events.empty(), "/events"}})
+    if (on) what += (what.empty() ? "" : "; ") + std::string(rule);
+  return what;
+}
+
 struct StageRow {
   StageId id;
   const char* name;  // in the run report
@@ -95,19 +118,7 @@ const StageRow kStages[] = {
     {StageId::kRedistance, "redistance", trackerStage},
     {StageId::kParticleToGrid, "particle_to_grid", trackerStage},
     {StageId::kGridToParticle, "grid_to_particle", trackerStage},
-    {StageId::kTopology, "topology",
-     [](StageId, const Scene& s, const SceneNeeds& n) -> std::string {
-       const TopologySpec& t = s.method.topology;
-       if (!n.track || s.regions.empty() || !(t.split || t.merge_liquids || !s.events.empty()))
-         return "";
-       std::string what;
-       for (const auto& [on, rule] :
-            {std::pair{t.split, "pieces of a region become regions"},
-             std::pair{t.merge_liquids && s.regions.size() > 0, "liquids merge on contact"},
-             std::pair{!s.events.empty(), "/events"}})
-         if (on) what += (what.empty() ? "" : "; ") + std::string(rule);
-       return what;
-     }},
+    {StageId::kTopology, "topology", topologyStage},
     {StageId::kInterfaceCurvature, "interface_curvature",
      [](StageId, const Scene& s, const SceneNeeds& n) -> std::string {
        return n.curvature ? trackerRow(s.method.tracker).curvature : "";

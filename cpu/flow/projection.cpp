@@ -52,7 +52,7 @@ void Projection<D>::resizeWorkspace(const SimState<D>& state) {
   rhs_.assign(cells, 0.0f);
   if (pressure_.size() != cells) pressure_.assign(cells, 0.0);
   const std::size_t regions = static_cast<std::size_t>(state.interfaces.table.size());
-  // Regions split off (docs/method.md §6) start with no accumulated error.
+  // Regions split off (docs/method.md §4 step 4) start with no accumulated error.
   if (volume_error_integral_.size() < regions) volume_error_integral_.resize(regions, 0.0);
 }
 

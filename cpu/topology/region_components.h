@@ -1,5 +1,5 @@
-// \brief The connected pieces of each region (docs/method.md §6): face-connected sets of cells
-// with the same χ_G, the ambient region excluded (it is everything else and never splits).
+// \brief The connected pieces of each region (docs/method.md §4 step 4): face-connected sets of
+// cells with the same χ_G, the ambient region excluded (it is everything else and never splits).
 #pragma once
 
 #include <cstdint>
@@ -10,7 +10,7 @@
 namespace bubblesim::cpu {
 
 struct RegionComponents {
-  std::vector<std::int32_t> label;  // per cell: its piece, -1 in the ambient region
+  std::vector<std::int32_t> label;   // per cell: its piece, -1 in the ambient region
   std::vector<std::int32_t> region;  // per piece: its region id
   std::vector<std::size_t> cells;    // per piece: its cell count
   // The pieces of region `id`, largest first (ties: the lower label).

@@ -30,8 +30,11 @@ TopologyEvent mergeRegions(SimState<D>& state, int kept, int absorbed, std::stri
   const double dx = grid.dx();
   RegionalLevelSet<D>& a = in.phi[static_cast<std::size_t>(kept)];
   RegionalLevelSet<D>& b = in.phi[static_cast<std::size_t>(absorbed)];
-  TopologyEvent event{TopologyKind::kMerge, state.time, {kept, absorbed},
-                      {enclosedVolume(a, grid), enclosedVolume(b, grid)}, std::move(reason)};
+  TopologyEvent event{TopologyKind::kMerge,
+                      state.time,
+                      {kept, absorbed},
+                      {enclosedVolume(a, grid), enclosedVolume(b, grid)},
+                      std::move(reason)};
 
   if (state.particles.size() > static_cast<std::size_t>(std::max(kept, absorbed))) {
     ParticleSet<D>& pa = state.particles[static_cast<std::size_t>(kept)];

@@ -1,4 +1,4 @@
-// \brief Merge (docs/method.md §6, the paper's §4): region `absorbed` becomes part of region
+// \brief Merge (docs/method.md §4 step 4, the paper's §4): region `absorbed` becomes part of region
 // `kept`. φ_kept = min(φ_kept, φ_absorbed, ½(φ_kept + φ_absorbed − Δx)) over both boxes: the
 // union, with a film of another region thinner than one cell between them filled (the rupture).
 // The particles of either that lie within one cell of the other sampled the shared interface and

@@ -114,7 +114,8 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
   std::vector<double> volume(pieces.size(), 0.0);
   for (std::size_t n = 0; n < owner.size(); ++n)
     if (owner[n] >= 0)
-      volume[static_cast<std::size_t>(owner[n])] += insideFraction(phi.data()[n], dx) * std::pow(dx, D);
+      volume[static_cast<std::size_t>(owner[n])] +=
+          insideFraction(phi.data()[n], dx) * std::pow(dx, D);
   auto fragment = [&](std::size_t q) {
     return q > 0 && components.cells[static_cast<std::size_t>(pieces[q])] <
                         static_cast<std::size_t>(min_fragment_cells);
@@ -124,7 +125,9 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
 
   const bool tracked = state.particles.size() > static_cast<std::size_t>(id);
   std::vector<int> particle_piece;
-  if (tracked) particle_piece = particlePieces(state.particles[static_cast<std::size_t>(id)], phi, grid, owner);
+  if (tracked)
+    particle_piece =
+        particlePieces(state.particles[static_cast<std::size_t>(id)], phi, grid, owner);
 
   TopologyEvent split{TopologyKind::kSplit, state.time, {id}, {volume[0]}, "pinched off"};
   std::vector<RegionalLevelSet<D>> new_phi;
@@ -133,9 +136,11 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
   for (std::size_t q = 1; q < pieces.size(); ++q) {
     if (fragment(q)) {
       const std::size_t cells = components.cells[static_cast<std::size_t>(pieces[q])];
-      events.push_back({TopologyKind::kRemove, state.time, {id}, {volume[q]},
-                        "a piece of " + std::to_string(cells) +
-                            (cells == 1 ? " cell" : " cells") +
+      events.push_back({TopologyKind::kRemove,
+                        state.time,
+                        {id},
+                        {volume[q]},
+                        "a piece of " + std::to_string(cells) + (cells == 1 ? " cell" : " cells") +
                             ", fewer than /method/topology/min_fragment_cells"});
       if (tracked) removeParticlesAround(state, id, phi, owner, static_cast<int>(q));
       takePiece(phi, grid, owner, static_cast<int>(q));  // discarded: the fragment goes
@@ -144,7 +149,8 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
     new_phi.push_back(takePiece(phi, grid, owner, static_cast<int>(q)));
     split.regions.push_back(in.table.addChild(id));
     split.volumes.push_back(volume[q]);
-    in.table[split.regions.back()].rest_volume = kept_volume > 0 ? rest * volume[q] / kept_volume : 0.0;
+    in.table[split.regions.back()].rest_volume =
+        kept_volume > 0 ? rest * volume[q] / kept_volume : 0.0;
     if (tracked) new_particles.emplace_back();
   }
   if (tracked) {
@@ -158,7 +164,8 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
       const std::size_t q = static_cast<std::size_t>(particle_piece[p]);
       if (q == 0) continue;
       keep[p] = 0;
-      if (slot[q] >= 0) new_particles[static_cast<std::size_t>(slot[q])].add(own.position[p], own.normal[p]);
+      if (slot[q] >= 0)
+        new_particles[static_cast<std::size_t>(slot[q])].add(own.position[p], own.normal[p]);
     }
     own.keep(keep);
   }

@@ -1,7 +1,7 @@
-// \brief Split (docs/method.md §6, the paper's §4): the connected pieces of a region's χ_G become
-// regions of their own. The largest piece keeps the region; each other piece becomes a new region
-// (RegionTable::addChild) with its part of φ_i, the particles in its cells and its share of the
-// rest volume; a piece of fewer than `min_fragment_cells` cells is removed as unresolved (its
+// \brief Split (docs/method.md §4 step 4, the paper's §4): the connected pieces of a region's χ_G
+// become regions of their own. The largest piece keeps the region; each other piece becomes a new
+// region (RegionTable::addChild) with its part of φ_i, the particles in its cells and its share of
+// the rest volume; a piece of fewer than `min_fragment_cells` cells is removed as unresolved (its
 // cells go to the neighbouring regions, its volume is in the event).
 #pragma once
 

@@ -42,8 +42,9 @@ void Topology<D>::run(SimState<D>& state, double dt) {
     state.topology_events.insert(state.topology_events.end(), events.begin(), events.end());
   }
   const auto& rows = state.interfaces.table.rows();
-  diagnostics_ = {{"regions", static_cast<double>(std::count_if(
-                                  rows.begin(), rows.end(), [](const RegionInfo& r) { return r.active(); }))}};
+  diagnostics_ = {
+      {"regions", static_cast<double>(std::count_if(
+                      rows.begin(), rows.end(), [](const RegionInfo& r) { return r.active(); }))}};
 }
 
 template <int D>

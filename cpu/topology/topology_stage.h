@@ -1,6 +1,6 @@
-// \brief Stage "topology" (docs/method.md §6, the paper's §4 topology step), after the tracker has
-// rebuilt χ_G: the scripted merges due (/events), liquids of one phase that touch merge, and the
-// connected pieces of each region become regions (or are removed, if smaller than
+// \brief Stage "topology" (docs/method.md §4 step 4, the paper's §4 topology step), after the
+// tracker has rebuilt χ_G: the scripted merges due (/events), liquids of one phase that touch
+// merge, and the connected pieces of each region become regions (or are removed, if smaller than
 // /method/topology/min_fragment_cells). Every change is a TopologyEvent in the frame's report.
 // When nothing changes it labels the pieces and looks for liquid contacts, and writes nothing.
 #pragma once

@@ -586,16 +586,16 @@ class GoodPaths(CliTestCase):
                     phases={"water": {"kind": "liquid", "density": 1000, "viscosity": 1e-3},
                             "air": {"kind": "gas", "density": 1.2, "viscosity": 1.8e-5}})
         proc, report = self.run_report(lean, "--frames", "1")
-        self.assertIn("stages: advect_interfaces particle_to_grid grid_to_particle topology "
-                      "advect_velocity projection\n", proc.stdout)
+        self.assertIn("stages: advect_interfaces particle_to_grid grid_to_particle advect_velocity "
+                      "projection\n", proc.stdout)
         self.assertEqual(set(report["frames"][0]["stages"]),
-                         {"advect_interfaces", "particle_to_grid", "grid_to_particle", "topology",
+                         {"advect_interfaces", "particle_to_grid", "grid_to_particle",
                           "advect_velocity", "projection"})
         self.assertFalse([k for k in report["frames"][0]["diagnostics"]
                           if k.startswith("viscosity.")])
         proc, report = self.run_report(full, "--frames", "1")
         self.assertEqual(set(report["frames"][0]["stages"]),
-                         {"advect_interfaces", "particle_to_grid", "grid_to_particle", "topology",
+                         {"advect_interfaces", "particle_to_grid", "grid_to_particle",
                           "interface_curvature", "advect_velocity", "viscosity", "projection"})
         self.assertIn("viscosity.iterations", report["frames"][0]["diagnostics"])
 
@@ -634,12 +634,11 @@ class GoodPaths(CliTestCase):
             self.assertNotIn(solve, proc.stdout)
         proc, report = self.run_report(scene)
         self.assertIn("stages: prescribed_velocity advect_interfaces particle_to_grid "
-                      "grid_to_particle topology\n", proc.stdout)
+                      "grid_to_particle\n", proc.stdout)
         x0 = TINY["regions"][0]["shape"]["center"][0]
         for row in report["frames"]:
             self.assertEqual(set(row["stages"]), {"prescribed_velocity", "advect_interfaces",
-                                                  "particle_to_grid", "grid_to_particle",
-                                                  "topology"})
+                                                  "particle_to_grid", "grid_to_particle"})
             self.assertEqual(row["dt_limit"], "cfl")
             self.assertEqual(row["substeps"], 2)  # dt <= dx / 2 = 1/32 s < 1/24 s
             bub = next(r for r in row["regions"] if r["name"] == "bub")

@@ -18,6 +18,10 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "tools"))
+import study_common  # noqa: E402  (family_volumes)
+
 try:
     import pyopenvdb as vdb
 except ImportError:  # reported by the test that needs it
@@ -77,19 +81,6 @@ def circle(name, centre, radius):
             "shape": {"type": "circle", "center": list(centre), "radius": radius}}
 
 
-def family_volumes(rows, report):
-    """Volume per scene region of a frame's rows, the regions split from it included (the
-    topology stage makes a bubble's pieces regions of their own, docs/method.md §6)."""
-    parent = {r["name"]: r.get("parent") for f in report["frames"] for r in f["regions"]}
-    volumes = {}
-    for r in rows:
-        name = r["name"]
-        while parent.get(name):
-            name = parent[name]
-        volumes[name] = volumes.get(name, 0.0) + r["volume"]
-    return volumes
-
-
 class Extremes(unittest.TestCase):
     def setUp(self):
         self._tmp = tempfile.TemporaryDirectory(prefix="bubblesim_extremes_")
@@ -122,8 +113,9 @@ class Extremes(unittest.TestCase):
         for row in report["frames"]:
             self.assertIn(row["dt_limit"], DT_LIMITS)
             self.assertGreaterEqual(row["substeps"], 1)
-        first = family_volumes(report["frames"][0]["regions"], report)
-        last = family_volumes(report["frames"][-1]["regions"], report)
+        # Each bubble with the regions split from it (docs/method.md §4 step 4).
+        first = study_common.family_volumes(report["frames"][0]["regions"], report)
+        last = study_common.family_volumes(report["frames"][-1]["regions"], report)
         names = regions or [r["name"] for r in doc["regions"]]
         for name in names:
             self.assertGreater(first[name], 0, name)

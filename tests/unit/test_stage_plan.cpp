@@ -61,9 +61,9 @@ TEST(TestStagePlan, MlslsTrackerPlansParticleStagesAndMlsCurvature) {
   const Scene scene = parseScene(doc, "t");
   std::vector<std::string> names;
   for (const PlannedStage& s : planStages(scene)) names.push_back(s.name);
-  const std::vector<std::string> expected = {
-      "advect_interfaces",   "particle_to_grid", "grid_to_particle", "topology",
-      "interface_curvature", "advect_velocity",  "projection"};
+  const std::vector<std::string> expected = {"advect_interfaces", "particle_to_grid",
+                                             "grid_to_particle",  "interface_curvature",
+                                             "advect_velocity",   "projection"};
   EXPECT_EQ(names, expected);
 }
 
@@ -73,10 +73,9 @@ TEST(TestStagePlan, LevelSetTrackerPlansRedistanceAndPlanNamesAreTheTables) {
   doc["surface_tension"] = 0.07;
   doc["phases"]["air"]["viscosity"] = 1e-5;
   const std::vector<PlannedStage> plan = planStages(parseScene(doc, "t"));
-  EXPECT_EQ(names(plan),
-            (std::vector<std::string>{"advect_interfaces", "redistance", "topology",
-                                      "interface_curvature", "advect_velocity", "viscosity",
-                                      "projection"}));
+  EXPECT_EQ(names(plan), (std::vector<std::string>{"advect_interfaces", "redistance",
+                                                   "interface_curvature", "advect_velocity",
+                                                   "viscosity", "projection"}));
   for (const PlannedStage& s : plan) EXPECT_EQ(s.name, stageName(s.id));
   EXPECT_TRUE(plansStage(parseScene(doc, "t"), StageId::kRedistance));
   EXPECT_FALSE(plansStage(parseScene(doc, "t"), StageId::kParticleToGrid));
@@ -90,12 +89,12 @@ TEST(TestStagePlan, PrescribedVelocityReplacesTheSolve) {
   // Gravity, surface tension and viscosity do not matter: nothing is solved, only tracked.
   EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
             (std::vector<std::string>{"prescribed_velocity", "advect_interfaces",
-                                      "particle_to_grid", "grid_to_particle", "topology"}));
+                                      "particle_to_grid", "grid_to_particle"}));
   doc["gravity"] = {0, 0};
   doc["surface_tension"] = 0;
   EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
             (std::vector<std::string>{"prescribed_velocity", "advect_interfaces",
-                                      "particle_to_grid", "grid_to_particle", "topology"}));
+                                      "particle_to_grid", "grid_to_particle"}));
   doc["regions"] = nlohmann::json::array();  // nothing to track
   EXPECT_EQ(names(planStages(parseScene(doc, "t"))),
             (std::vector<std::string>{"prescribed_velocity"}));
@@ -108,25 +107,31 @@ TEST(TestStagePlan, InitialVelocityIsMotion) {
   const auto plan = planStages(parseScene(doc, "t"));
   EXPECT_EQ(names(plan),
             (std::vector<std::string>{"advect_interfaces", "particle_to_grid", "grid_to_particle",
-                                      "topology", "advect_velocity", "projection"}));
+                                      "advect_velocity", "projection"}));
   EXPECT_EQ(plan.back().reason, "/velocity/initial");
 }
 
-// Model only what a scene requires: topology runs only with one of its rules on.
-TEST(TestStagePlan, TopologyRunsWhenARuleIsOn) {
-  nlohmann::json doc = testing::bubbleScene2D();
-  EXPECT_TRUE(plansStage(parseScene(doc, "t"), StageId::kTopology));
-  doc["method"] = {{"topology", {{"split", false}, {"merge_liquids", false}}}};
+// Model only what a scene requires: topology runs only where one of its rules can act.
+TEST(TestStagePlan, TopologyRunsWhereARuleCanAct) {
+  nlohmann::json doc = testing::bubbleScene2D();  // one gas bubble in a liquid: nothing to do
   EXPECT_FALSE(plansStage(parseScene(doc, "t"), StageId::kTopology));
-  doc["regions"].push_back(nlohmann::json::parse(R"({"name": "other", "phase": "air",
+  const auto reason = [&] {
+    for (const PlannedStage& s : planStages(parseScene(doc, "t")))
+      if (s.id == StageId::kTopology) return s.reason;
+    return std::string();
+  };
+  doc["method"] = {{"topology", {{"split", true}}}};
+  EXPECT_EQ(reason(), "pieces of a region become regions");
+  doc["method"] = nlohmann::json::object();
+  doc["regions"].push_back(nlohmann::json::parse(R"({"name": "drop", "phase": "water",
       "shape": {"type": "circle", "center": [0.2, 0.2], "radius": 0.05}})"));
+  EXPECT_EQ(reason(), "regions of one liquid merge on contact");  // drop and the ambient water
+  doc["method"] = {{"topology", {{"merge_liquids", false}}}};
+  EXPECT_EQ(reason(), "");
+  doc["regions"].push_back(nlohmann::json::parse(R"({"name": "other", "phase": "air",
+      "shape": {"type": "circle", "center": [0.8, 0.2], "radius": 0.05}})"));
   doc["events"] = nlohmann::json::parse(R"([{"frame": 1, "merge": ["bubble", "other"]}])");
-  const std::vector<PlannedStage> plan = planStages(parseScene(doc, "t"));
-  ASSERT_TRUE(has(plan, "topology"));
-  for (const PlannedStage& s : plan)
-    if (s.id == StageId::kTopology) {
-      EXPECT_EQ(s.reason, "/events");
-    }
+  EXPECT_EQ(reason(), "/events");
 }
 
 TEST(TestStagePlan, AmbientAloneNeedsNothing) {

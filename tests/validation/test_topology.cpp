@@ -1,7 +1,7 @@
-// The topology stage (cpu/topology/, docs/method.md §6) on small scenes of the real pipeline,
-// both trackers: a region of two pieces splits, a fragment under min_fragment_cells is removed, a
-// droplet that meets its bath merges, a scripted event merges two bubbles or bursts one, and a
-// checkpoint taken after a split resumes with the same regions.
+// The topology stage (cpu/topology/, docs/method.md §4 step 4) on small scenes of the real
+// pipeline, both trackers: a region of two pieces splits, a fragment under min_fragment_cells is
+// removed, a droplet that meets its bath merges, a scripted event merges two bubbles or bursts one,
+// and a checkpoint taken after a split resumes with the same regions.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@ json circle(double x, double y, double r) {
   return {{"type", "circle"}, {"center", {x, y}}, {"radius", r}};
 }
 
-// Air regions in water, 32² of a unit box, weak gravity, 2 frames at 24 fps.
+// Air regions in water, 32² of a unit box, weak gravity, 2 frames at 24 fps, split on (opt-in).
 json bubbleScene(const std::string& tracker, const json& regions) {
   return {{"dimension", 2},
           {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
@@ -32,16 +32,18 @@ json bubbleScene(const std::string& tracker, const json& regions) {
             {"air", {{"kind", "gas"}, {"density", 1}}}}},
           {"ambient", {{"name", "pool"}, {"phase", "water"}}},
           {"regions", regions},
-          {"method", {{"tracker", tracker}}}};
+          {"method", {{"tracker", tracker}, {"topology", {{"split", true}}}}}};
 }
 
 struct TopologyRun {
-  explicit TopologyRun(json doc) : scene(parseScene(std::move(doc), "t")), pipeline(scene, Device::kCpu) {}
+  explicit TopologyRun(json doc)
+      : scene(parseScene(std::move(doc), "t")), pipeline(scene, Device::kCpu) {}
   FrameStats frame() { return pipeline.simulation.advanceFrame(); }
   const SimState<2>& state() const { return pipeline.simulation.state(); }
   const RegionTable& table() const { return state().interfaces.table; }
   double volume(int id) const {
-    return regionStatistics(state().interfaces, state().velocity)[static_cast<std::size_t>(id)].volume;
+    return regionStatistics(state().interfaces, state().velocity)[static_cast<std::size_t>(id)]
+        .volume;
   }
   Scene scene;
   Pipeline<2> pipeline;
@@ -52,10 +54,13 @@ class TestTopology : public ::testing::TestWithParam<std::string> {};
 // One region given as two circles far apart: the first substep makes the smaller one a region
 // of its own, named after the first, with its share of the rest volume and its own particles.
 TEST_P(TestTopology, APieceOfARegionBecomesARegion) {
-  TopologyRun run(bubbleScene(GetParam(),
-                      json::array({{{"name", "pair"}, {"phase", "air"},
-                                    {"shape", {{"type", "union"},
-                                               {"shapes", {circle(0.3, 0.5, 0.15), circle(0.72, 0.5, 0.1)}}}}}})));
+  TopologyRun run(bubbleScene(
+      GetParam(),
+      json::array({{{"name", "pair"},
+                    {"phase", "air"},
+                    {"shape",
+                     {{"type", "union"},
+                      {"shapes", {circle(0.3, 0.5, 0.15), circle(0.72, 0.5, 0.1)}}}}}})));
   const double rest = run.table()[1].rest_volume;
   const FrameStats stats = run.frame();
   ASSERT_EQ(stats.events.size(), 1u);
@@ -84,11 +89,15 @@ TEST_P(TestTopology, APieceOfARegionBecomesARegion) {
 
 // A piece of one cell is not resolved: it goes, its volume is in the event, no region is made.
 TEST_P(TestTopology, AFragmentUnderTheThresholdIsRemoved) {
-  TopologyRun run(bubbleScene(GetParam(),
-                      json::array({{{"name", "b"}, {"phase", "air"},
-                                    {"shape", {{"type", "union"},
-                                               {"shapes", {circle(0.4, 0.5, 0.15),
-                                                           circle(0.8 - 1.0 / 64, 0.5 + 1.0 / 64, 0.02)}}}}}})));
+  TopologyRun run(bubbleScene(
+      GetParam(),
+      json::array(
+          {{{"name", "b"},
+            {"phase", "air"},
+            {"shape",
+             {{"type", "union"},
+              {"shapes",
+               {circle(0.4, 0.5, 0.15), circle(0.8 - 1.0 / 64, 0.5 + 1.0 / 64, 0.02)}}}}}})));
   const FrameStats stats = run.frame();
   ASSERT_FALSE(stats.events.empty());
   EXPECT_EQ(stats.events[0].kind, TopologyKind::kRemove);
@@ -102,10 +111,10 @@ TEST_P(TestTopology, AFragmentUnderTheThresholdIsRemoved) {
 // Two bubbles side by side merge at frame 2 (/events/0): one region with both volumes, the
 // other keeps its row, merged into the first; it leaves the frame's regions.
 TEST_P(TestTopology, AScriptedMergeJoinsTwoBubbles) {
-  json doc = bubbleScene(GetParam(), json::array({{{"name", "left"}, {"phase", "air"},
-                                                    {"shape", circle(0.37, 0.5, 0.12)}},
-                                                   {{"name", "right"}, {"phase", "air"},
-                                                    {"shape", circle(0.63, 0.5, 0.12)}}}));
+  json doc = bubbleScene(
+      GetParam(),
+      json::array({{{"name", "left"}, {"phase", "air"}, {"shape", circle(0.37, 0.5, 0.12)}},
+                   {{"name", "right"}, {"phase", "air"}, {"shape", circle(0.63, 0.5, 0.12)}}}));
   doc["events"] = json::parse(R"([{"frame": 2, "merge": ["right", "left"]}])");
   TopologyRun run(doc);
   EXPECT_TRUE(run.frame().events.empty());
@@ -135,7 +144,8 @@ TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
                 {"air", {{"kind", "gas"}, {"density", 1}}}}},
               {"ambient", {{"name", "air"}, {"phase", "air"}}},
               {"regions",
-               {{{"name", "bath"}, {"phase", "water"},
+               {{{"name", "bath"},
+                 {"phase", "water"},
                  {"shape", {{"type", "halfspace"}, {"point", {0, 0.3}}, {"normal", {0, 1}}}}},
                 {{"name", "drop"}, {"phase", "water"}, {"shape", circle(0.5, 0.45, 0.08)}}}},
               {"method", {{"tracker", GetParam()}}}};
@@ -163,10 +173,13 @@ TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
 // A checkpoint after a split holds the new region: a fresh pipeline resumes from it and the next
 // frame is the same, bit for bit.
 TEST_P(TestTopology, ACheckpointAfterASplitResumes) {
-  const json doc = bubbleScene(GetParam(),
-                               json::array({{{"name", "pair"}, {"phase", "air"},
-                                             {"shape", {{"type", "union"},
-                                                        {"shapes", {circle(0.3, 0.5, 0.15), circle(0.72, 0.5, 0.1)}}}}}}));
+  const json doc = bubbleScene(
+      GetParam(),
+      json::array(
+          {{{"name", "pair"},
+            {"phase", "air"},
+            {"shape",
+             {{"type", "union"}, {"shapes", {circle(0.3, 0.5, 0.15), circle(0.72, 0.5, 0.1)}}}}}}));
   TopologyRun first(doc);
   first.frame();
   ASSERT_EQ(first.table().size(), 3);
