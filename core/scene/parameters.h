@@ -247,6 +247,13 @@ inline constexpr Parameter kMergeLiquids =
     declare("/method/topology/merge_liquids", T::kBoolean,
             "regions of the same liquid phase merge where they touch")
         .defaultsTo(1);
+// A bubble under the free surface bursts into the gas ambient after this long (s; 0: never),
+// while no thin-film model decides when its cap ruptures.
+inline constexpr Parameter kBurstAfter =
+    declare("/method/topology/burst_after", T::kNumber,
+            "seconds a bubble spends under the free surface before it bursts; 0: never")
+        .defaultsTo(0.0)
+        .physical(0, 1e6);
 // Scripted events (docs/scene-format.md "events"): merge two named regions at a frame's start.
 inline constexpr Parameter kEvents =
     declare("/events", T::kArray, "scripted topology events").defaultsTo("[]");
@@ -305,6 +312,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kTopologySplit,
     &param::kMinFragmentCells,
     &param::kMergeLiquids,
+    &param::kBurstAfter,
     &param::kPressureTolerance,
     &param::kPressureMaxIterations,
     &param::kEvents,

@@ -95,6 +95,7 @@ struct TopologySpec {
   bool split = param::kTopologySplit.number != 0.0;
   int min_fragment_cells = static_cast<int>(param::kMinFragmentCells.number);
   bool merge_liquids = param::kMergeLiquids.number != 0.0;
+  double burst_after = param::kBurstAfter.number;  // s under the free surface; 0: never
 };
 
 // A scripted event (/events/i): regions merge[0] and merge[1] (scene names, the ambient's

@@ -256,6 +256,7 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   m.topology.split = topology.boolean(param::kTopologySplit);
   m.topology.min_fragment_cells = topology.integer(param::kMinFragmentCells);
   m.topology.merge_liquids = topology.boolean(param::kMergeLiquids);
+  m.topology.burst_after = topology.number(param::kBurstAfter);
   topology.rejectUnknownKeys();
   JsonObject p = o.optionalObject("pressure");
   m.pressure_tolerance = p.number(param::kPressureTolerance);

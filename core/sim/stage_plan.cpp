@@ -89,6 +89,14 @@ bool sharesALiquid(const Scene& scene) {
   return false;
 }
 
+// A gas ambient and a gas region: a bubble can burst into the air.
+bool canBurst(const Scene& scene) {
+  if (scene.phaseOf(0).kind != PhaseKind::kGas) return false;
+  for (int id = 1; id < scene.regionCount(); ++id)
+    if (scene.phaseOf(id).kind == PhaseKind::kGas) return true;
+  return false;
+}
+
 // The topology stage runs where one of its rules can act (docs/method.md §4 step 4).
 std::string topologyStage(StageId, const Scene& scene, const SceneNeeds& needs) {
   const TopologySpec& t = scene.method.topology;
@@ -96,7 +104,9 @@ std::string topologyStage(StageId, const Scene& scene, const SceneNeeds& needs) 
   std::string what;
   for (const auto& [on, rule] :
        {std::pair{t.split, "pieces of a region become regions"},
-        std::pair{t.merge_liquids && sharesALiquid(scene), "regions of one liquid merge on contact"},
+        std::pair{t.merge_liquids && sharesALiquid(scene),
+                  "regions of one liquid merge on contact"},
+        std::pair{t.burst_after > 0 && canBurst(scene), "bubbles burst at the free surface"},
         std::pair{!scene.events.empty(), "/events"}})
     if (on) what += (what.empty() ? "" : "; ") + std::string(rule);
   return what;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <utility>
 
+#include "core/scene/number_text.h"
 #include "core/sim/state_bytes.h"
+#include "cpu/topology/free_surface.h"
 #include "cpu/topology/region_components.h"
 #include "cpu/topology/region_merge.h"
 #include "cpu/topology/region_split.h"
@@ -32,6 +34,7 @@ void Topology<D>::run(SimState<D>& state, double dt) {
   fireScriptedMerges(state, events);
   if (!events.empty()) projectOverlapsAndRebuild(state.interfaces);
   if (settings_.merge_liquids) mergeTouchingLiquids(state, events);
+  if (settings_.burst_after > 0) burstAtTheSurface(state, dt, events);
   if (settings_.split) splitPieces(state, events);
   if (!events.empty()) {
     projectOverlapsAndRebuild(state.interfaces);
@@ -85,6 +88,24 @@ void Topology<D>::mergeTouchingLiquids(SimState<D>& state,
 }
 
 template <int D>
+void Topology<D>::burstAtTheSurface(SimState<D>& state, double dt,
+                                    std::vector<TopologyEvent>& events) {
+  const std::vector<char> under = underTheFreeSurface(state.interfaces);
+  surface_time_.resize(under.size(), 0.0);
+  bool burst = false;
+  for (std::size_t id = 1; id < under.size(); ++id) {
+    surface_time_[id] = under[id] ? surface_time_[id] + dt : 0.0;
+    if (surface_time_[id] < settings_.burst_after) continue;
+    events.push_back(
+        mergeRegions(state, 0, static_cast<int>(id),
+                     "burst at the free surface after " + numberText(surface_time_[id]) + " s"));
+    surface_time_[id] = 0.0;
+    burst = true;
+  }
+  if (burst) projectOverlapsAndRebuild(state.interfaces);
+}
+
+template <int D>
 void Topology<D>::splitPieces(SimState<D>& state, std::vector<TopologyEvent>& events) const {
   const RegionComponents components = labelRegionComponents(state.interfaces.chi);
   const int regions = state.interfaces.table.size();  // rows added below are whole already
@@ -99,6 +120,7 @@ void Topology<D>::splitPieces(SimState<D>& state, std::vector<TopologyEvent>& ev
 template <int D>
 void Topology<D>::saveState(std::vector<char>& out) const {
   state_bytes::putVector(out, fired_);
+  state_bytes::putVector(out, surface_time_);
 }
 
 template <int D>
@@ -108,6 +130,7 @@ void Topology<D>::loadState(const SimState<D>&, const char*& p, const char* end)
   if (fired.size() != events_.size())
     throw StateFormatError("topology: saved for another number of /events");
   fired_ = std::move(fired);
+  state_bytes::getVector(p, end, surface_time_);
 }
 
 template class Topology<2>;

@@ -25,7 +25,7 @@ class Topology : public Stage<D> {
   void initialize(SimState<D>& state) override;
   void run(SimState<D>& state, double dt) override;
   std::map<std::string, double> diagnostics() const override { return diagnostics_; }
-  // Which scripted events have fired.
+  // Which scripted events have fired, and each bubble's time under the free surface.
   void saveState(std::vector<char>& out) const override;
   void loadState(const SimState<D>& state, const char*& p, const char* end) override;
 
@@ -33,12 +33,16 @@ class Topology : public Stage<D> {
   // The scripted merges of the frame being advanced that have not fired yet.
   void fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events);
   void mergeTouchingLiquids(SimState<D>& state, std::vector<TopologyEvent>& events) const;
+  // Adds dt to the time each bubble has spent under the free surface (0 when it is not) and
+  // merges those past burst_after into the ambient.
+  void burstAtTheSurface(SimState<D>& state, double dt, std::vector<TopologyEvent>& events);
   void splitPieces(SimState<D>& state, std::vector<TopologyEvent>& events) const;
 
   TopologySpec settings_;
   std::vector<EventSpec> events_;
   std::vector<char> fired_;
   std::set<std::pair<int, int>> initial_contacts_;  // scene region ids, a < b
+  std::vector<double> surface_time_;                // per region id, s
   std::map<std::string, double> diagnostics_;
 };
 

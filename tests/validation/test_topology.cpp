@@ -170,6 +170,46 @@ TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
   EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005) << "frame " << merged_at;
 }
 
+// A bubble just under the surface of a bath (its cap film under one cell) bursts into the air
+// after /method/topology/burst_after: it merges into the ambient, and the gas and the liquid
+// are conserved to 0.5% through that frame.
+TEST_P(TestTopology, ABubbleUnderTheSurfaceBursts) {
+  json doc = {{"dimension", 2},
+              {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
+              {"time", {{"fps", 24}, {"frames", 3}}},
+              {"gravity", {0.0, -0.5}},
+              {"phases",
+               {{"water", {{"kind", "liquid"}, {"density", 1000}}},
+                {"air", {{"kind", "gas"}, {"density", 1}}}}},
+              {"ambient", {{"name", "air"}, {"phase", "air"}}},
+              {"regions",
+               {{{"name", "bath"},
+                 {"phase", "water"},
+                 {"shape",
+                  {{"type", "difference"},
+                   {"shapes",
+                    {{{"type", "halfspace"}, {"point", {0, 0.5}}, {"normal", {0, 1}}},
+                     circle(0.5, 0.4, 0.08)}}}}},
+                {{"name", "bubble"}, {"phase", "air"}, {"shape", circle(0.5, 0.4, 0.08)}}}},
+              {"method", {{"tracker", GetParam()}, {"topology", {{"burst_after", 0.06}}}}}};
+  TopologyRun run(doc);
+  EXPECT_TRUE(run.frame().events.empty());  // 1/24 s under the surface: not yet
+  const double gas = run.volume(0) + run.volume(2), liquid = run.volume(1);
+  const FrameStats stats = run.frame();
+  ASSERT_EQ(stats.events.size(), 1u);
+  EXPECT_EQ(stats.events[0].kind, TopologyKind::kMerge);
+  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{0, 2}));
+  EXPECT_EQ(stats.events[0].reason.rfind("burst at the free surface after ", 0), 0u)
+      << stats.events[0].reason;
+  EXPECT_GE(stats.events[0].time, 0.06);  // in contact from the start: bursts once 0.06 s passed
+  EXPECT_FALSE(run.table()[2].active());
+  std::printf("%s: burst in frame 2; gas %+.3f%%, liquid %+.3f%% through the frame\n",
+              GetParam().c_str(), 100.0 * (run.volume(0) / gas - 1.0),
+              100.0 * (run.volume(1) / liquid - 1.0));
+  EXPECT_NEAR(run.volume(0) / gas, 1.0, 0.005);
+  EXPECT_NEAR(run.volume(1) / liquid, 1.0, 0.005);
+}
+
 // A checkpoint after a split holds the new region: a fresh pipeline resumes from it and the next
 // frame is the same, bit for bit.
 TEST_P(TestTopology, ACheckpointAfterASplitResumes) {
