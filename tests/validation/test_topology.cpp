@@ -21,8 +21,9 @@ json circle(double x, double y, double r) {
   return {{"type", "circle"}, {"center", {x, y}}, {"radius", r}};
 }
 
-// Air regions in water, 32² of a unit box, weak gravity, 2 frames at 24 fps, split on (opt-in).
-json bubbleScene(const std::string& tracker, const json& regions) {
+// Water and air, 32² of a unit box, weak gravity, 2 frames at 24 fps; `ambient` is the phase of
+// region 0 ("pool" of water or "air").
+json scene2D(const std::string& tracker, const std::string& ambient, const json& regions) {
   return {{"dimension", 2},
           {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
           {"time", {{"fps", 24}, {"frames", 2}}},
@@ -30,9 +31,16 @@ json bubbleScene(const std::string& tracker, const json& regions) {
           {"phases",
            {{"water", {{"kind", "liquid"}, {"density", 1000}}},
             {"air", {{"kind", "gas"}, {"density", 1}}}}},
-          {"ambient", {{"name", "pool"}, {"phase", "water"}}},
+          {"ambient", {{"name", ambient == "water" ? "pool" : "air"}, {"phase", ambient}}},
           {"regions", regions},
-          {"method", {{"tracker", tracker}, {"topology", {{"split", true}}}}}};
+          {"method", {{"tracker", tracker}}}};
+}
+
+// Air regions in a pool of water, split on (opt-in).
+json bubbleScene(const std::string& tracker, const json& regions) {
+  json doc = scene2D(tracker, "water", regions);
+  doc["method"]["topology"] = {{"split", true}};
+  return doc;
 }
 
 struct TopologyRun {
@@ -136,19 +144,12 @@ TEST_P(TestTopology, AScriptedMergeJoinsTwoBubbles) {
 // A droplet released above its bath falls in and merges. One substep per frame (fps 500), so
 // that the liquid volume is compared through the substep of the merge: conserved to 0.5%.
 TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
-  json doc = {{"dimension", 2},
-              {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
-              {"time", {{"fps", 500}, {"frames", 200}}},
-              {"phases",
-               {{"water", {{"kind", "liquid"}, {"density", 1000}}},
-                {"air", {{"kind", "gas"}, {"density", 1}}}}},
-              {"ambient", {{"name", "air"}, {"phase", "air"}}},
-              {"regions",
-               {{{"name", "bath"},
-                 {"phase", "water"},
-                 {"shape", {{"type", "halfspace"}, {"point", {0, 0.3}}, {"normal", {0, 1}}}}},
-                {{"name", "drop"}, {"phase", "water"}, {"shape", circle(0.5, 0.45, 0.08)}}}},
-              {"method", {{"tracker", GetParam()}}}};
+  const json halfspace = {{"type", "halfspace"}, {"point", {0, 0.3}}, {"normal", {0, 1}}};
+  json doc = scene2D(GetParam(), "air",
+                     {{{"name", "bath"}, {"phase", "water"}, {"shape", halfspace}},
+                      {{"name", "drop"}, {"phase", "water"}, {"shape", circle(0.5, 0.45, 0.08)}}});
+  doc["time"] = {{"fps", 500}, {"frames", 200}};
+  doc["gravity"] = {0.0, -9.81};
   TopologyRun run(doc);
   double before = 0.0;
   int merged_at = 0;
@@ -174,24 +175,13 @@ TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
 // after /method/topology/burst_after: it merges into the ambient, and the gas and the liquid
 // are conserved to 0.5% through that frame.
 TEST_P(TestTopology, ABubbleUnderTheSurfaceBursts) {
-  json doc = {{"dimension", 2},
-              {"domain", {{"size", {1.0, 1.0}}, {"resolution", 32}}},
-              {"time", {{"fps", 24}, {"frames", 3}}},
-              {"gravity", {0.0, -0.5}},
-              {"phases",
-               {{"water", {{"kind", "liquid"}, {"density", 1000}}},
-                {"air", {{"kind", "gas"}, {"density", 1}}}}},
-              {"ambient", {{"name", "air"}, {"phase", "air"}}},
-              {"regions",
-               {{{"name", "bath"},
-                 {"phase", "water"},
-                 {"shape",
-                  {{"type", "difference"},
-                   {"shapes",
-                    {{{"type", "halfspace"}, {"point", {0, 0.5}}, {"normal", {0, 1}}},
-                     circle(0.5, 0.4, 0.08)}}}}},
-                {{"name", "bubble"}, {"phase", "air"}, {"shape", circle(0.5, 0.4, 0.08)}}}},
-              {"method", {{"tracker", GetParam()}, {"topology", {{"burst_after", 0.06}}}}}};
+  const json surface = {{"type", "halfspace"}, {"point", {0, 0.5}}, {"normal", {0, 1}}};
+  const json bath = {{"type", "difference"}, {"shapes", {surface, circle(0.5, 0.4, 0.08)}}};
+  json doc = scene2D(GetParam(), "air",
+                     {{{"name", "bath"}, {"phase", "water"}, {"shape", bath}},
+                      {{"name", "bubble"}, {"phase", "air"}, {"shape", circle(0.5, 0.4, 0.08)}}});
+  doc["time"]["frames"] = 3;
+  doc["method"]["topology"] = {{"burst_after", 0.06}};
   TopologyRun run(doc);
   EXPECT_TRUE(run.frame().events.empty());  // 1/24 s under the surface: not yet
   const double gas = run.volume(0) + run.volume(2), liquid = run.volume(1);
