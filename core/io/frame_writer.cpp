@@ -14,6 +14,7 @@
 #include "core/io/disk_space.h"
 #include "core/io/io_error.h"
 #include "core/io/particle_points.h"
+#include "core/io/up_axis.h"
 #include "core/io/vdb_structure.h"
 
 #ifndef BUBBLESIM_VERSION
@@ -186,6 +187,8 @@ FrameWriter<D>::FrameWriter(std::string folder, const OutputSpec& spec, const Gr
   openvdb::Vec3d offset(0.0, 0.0, 0.0);
   for (int a = 0; a < D; ++a) offset[a] = grid.origin()[a] + 0.5 * grid.dx();
   impl_->transform->postTranslate(offset);
+  if (spec.z_up)
+    impl_->transform->postRotate(0.5 * openvdb::math::pi<double>(), openvdb::math::X_AXIS);
 }
 
 template <int D>
@@ -242,7 +245,7 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
       const Vec<D> u = velocity.cellCentred(c);
       openvdb::Vec3s v(0.0f);
       for (int a = 0; a < D; ++a) v[a] = static_cast<float>(u[a]);
-      if (v != openvdb::Vec3s(0.0f)) accessor.setValue(toCoord<D>(c), v);
+      if (v != openvdb::Vec3s(0.0f)) accessor.setValue(toCoord<D>(c), toFrameAxes(v, spec_.z_up));
     }
     grids.push_back(vel);
   }
@@ -252,6 +255,7 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   meta.insertMeta("time", openvdb::DoubleMetadata(info.time));
   meta.insertMeta("scene_name", openvdb::StringMetadata(info.scene_name));
   meta.insertMeta("scene_hash", openvdb::StringMetadata(info.scene_hash));
+  meta.insertMeta("up_axis", openvdb::StringMetadata(spec_.z_up ? "z" : "y"));
   meta.insertMeta("bubblesim_version", openvdb::StringMetadata(bubblesimVersion()));
 
   // The particles go to a file of their own: pyopenvdb's readAll (and some importers) refuse a
@@ -264,7 +268,7 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   if (spec_.particles)
     particle_temporary = writeVerifiedTemporary(
         particlesPathFor(info.frame),
-        {particlePointGrid<D>(particles, interfaces.table, impl_->transform)}, meta);
+        {particlePointGrid<D>(particles, interfaces.table, impl_->transform, spec_.z_up)}, meta);
   std::string temporary;
   try {
     temporary = writeVerifiedTemporary(path, grids, meta);

@@ -4,12 +4,14 @@
 
 #include <openvdb/points/PointConversion.h>
 
+#include "core/io/up_axis.h"
+
 namespace bubblesim {
 
 template <int D>
 openvdb::points::PointDataGrid::Ptr particlePointGrid(
     const std::vector<ParticleSet<D>>& particles, const RegionTable& table,
-    const openvdb::math::Transform::Ptr& transform) {
+    const openvdb::math::Transform::Ptr& transform, bool z_up) {
   std::vector<openvdb::Vec3f> positions, normals;
   std::vector<int> regions;
   for (std::size_t id = 0; id < particles.size(); ++id) {
@@ -20,8 +22,8 @@ openvdb::points::PointDataGrid::Ptr particlePointGrid(
         x[a] = static_cast<float>(set.position[n][a]);
         normal[a] = static_cast<float>(set.normal[n][a]);
       }
-      positions.push_back(x);
-      normals.push_back(normal);
+      positions.push_back(toFrameAxes(x, z_up));
+      normals.push_back(toFrameAxes(normal, z_up));
       regions.push_back(static_cast<int>(id));
     }
   }
@@ -46,8 +48,10 @@ openvdb::points::PointDataGrid::Ptr particlePointGrid(
 }
 
 template openvdb::points::PointDataGrid::Ptr particlePointGrid<2>(
-    const std::vector<ParticleSet<2>>&, const RegionTable&, const openvdb::math::Transform::Ptr&);
+    const std::vector<ParticleSet<2>>&, const RegionTable&, const openvdb::math::Transform::Ptr&,
+    bool);
 template openvdb::points::PointDataGrid::Ptr particlePointGrid<3>(
-    const std::vector<ParticleSet<3>>&, const RegionTable&, const openvdb::math::Transform::Ptr&);
+    const std::vector<ParticleSet<3>>&, const RegionTable&, const openvdb::math::Transform::Ptr&,
+    bool);
 
 }  // namespace bubblesim

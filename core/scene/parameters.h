@@ -107,6 +107,7 @@ using T = ParameterType;
 inline constexpr const char* kQualityNames[] = {"production", "preview", "validation"};
 inline constexpr const char* kBoundaryNames[] = {"wall_no_slip", "wall_free_slip", "open"};
 inline constexpr const char* kTrackerNames[] = {"mlsls", "levelset"};
+inline constexpr const char* kUpAxisNames[] = {"y", "z"};
 inline constexpr const char* kAdvectionNames[] = {"maccormack", "semi_lagrangian"};
 
 // Top level.
@@ -174,6 +175,12 @@ inline constexpr Parameter kOutputFolder =
     declare("/output/folder", T::kString, "output folder; empty: chosen by the CLI").defaultsTo("");
 inline constexpr Parameter kOutputPrefix =
     declare("/output/prefix", T::kString, "frame file name prefix").defaultsTo("frame");
+// The frames' up axis: the scene's y (Houdini's convention), or z for Z-up tools (Blender), by
+// a rotation in the frames' transform (docs/rendering.md).
+inline constexpr Parameter kUpAxis =
+    declare("/output/up_axis", T::kString, "which world axis the scene's y becomes in the frames")
+        .defaultsTo("y")
+        .oneOf(kUpAxisNames);
 inline constexpr Parameter kGridSurface =
     declare("/output/grids/surface", T::kBoolean, "merged liquid surface").defaultsTo(1);
 inline constexpr Parameter kGridRegions =
@@ -296,6 +303,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kBoundary,
     &param::kOutputFolder,
     &param::kOutputPrefix,
+    &param::kUpAxis,
     &param::kGridSurface,
     &param::kGridRegions,
     &param::kGridVelocity,

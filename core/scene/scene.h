@@ -68,6 +68,7 @@ struct TimeSpec {
 struct OutputSpec {
   std::string folder;  // empty: chosen by the CLI
   std::string prefix = param::kOutputPrefix.text;
+  bool z_up = false;  // /output/up_axis "z": the frames' world z is the scene's y
   bool surface = param::kGridSurface.number != 0.0;
   bool regions = param::kGridRegions.number != 0.0;
   bool velocity = param::kGridVelocity.number != 0.0;

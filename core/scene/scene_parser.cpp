@@ -228,6 +228,7 @@ void parseOutput(JsonObject o, OutputSpec& out) {
   out.folder = o.string(param::kOutputFolder);
   out.prefix = o.string(param::kOutputPrefix);
   requirePortableName(out.prefix, o.pointerOf("prefix"));
+  out.z_up = optionIndex(param::kUpAxis, o.string(param::kUpAxis)) == 1;
   JsonObject g = o.optionalObject("grids");
   out.surface = g.boolean(param::kGridSurface);
   out.regions = g.boolean(param::kGridRegions);

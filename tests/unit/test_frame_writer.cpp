@@ -118,6 +118,58 @@ TEST(TestFrameWriter, TwoDimensionalScenesFillTheZeroLayer) {
   EXPECT_NEAR(surface->indexToWorld(openvdb::Coord(0, 0, 0)).z(), 0.0, 1e-12);
 }
 
+// /output/up_axis "z" (for Blender): the scene's y is world z and its z world -y, in the level
+// sets' transform, in vel's values and in the particle file's positions and normals.
+TEST(TestFrameWriter, ZUpTurnsTheFramesAQuarterTurnAboutX) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["method"] = {{"tracker", "mlsls"}};
+  doc["output"] = {{"up_axis", "z"}, {"grids", {{"particles", true}, {"velocity", true}}}};
+  const Scene scene = parseScene(doc, "t");
+  const Grid<2> grid = sceneGrid<2>(scene);
+  const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
+  MacField<2> velocity(grid);
+  for (float& v : velocity.component(1)) v = 2.0f;  // upwards in the scene
+  std::vector<ParticleSet<2>> particles(2);
+  particles[1].add(Vec<2>(0.5, 0.7), Vec<2>(0.0, 1.0));  // the bubble's top
+  const std::string folder = freshFolder("writer_z_up");
+  const FrameWriter<2> writer(folder, scene.output, grid);
+  const std::string path =
+      writer.write(st, velocity, particles, FrameInfo{1, 0.1, "t", scene.hash});
+  openvdb::initialize();
+  openvdb::io::File frame(path);
+  frame.open();
+  EXPECT_EQ(frame.getMetadata()->metaValue<std::string>("up_axis"), "z");
+  auto surface = openvdb::gridPtrCast<openvdb::FloatGrid>(frame.readGrid("surface"));
+  auto vel = openvdb::gridPtrCast<openvdb::Vec3SGrid>(frame.readGrid("vel"));
+  frame.close();
+  const Vec<2> centre = grid.cellCenter(Index<2>(3, 20));
+  const openvdb::Vec3d x = surface->indexToWorld(openvdb::Coord(3, 20, 0));
+  EXPECT_NEAR(x.x(), centre[0], 1e-12);
+  EXPECT_NEAR(x.y(), 0.0, 1e-12);
+  EXPECT_NEAR(x.z(), centre[1], 1e-12);
+  const openvdb::Vec3s u = vel->tree().getValue(openvdb::Coord(3, 20, 0));
+  EXPECT_NEAR(u.x(), 0.0f, 1e-6f);
+  EXPECT_NEAR(u.y(), 0.0f, 1e-6f);
+  EXPECT_NEAR(u.z(), 2.0f, 1e-6f);
+
+  openvdb::io::File file(writer.particlesPathFor(1));
+  file.open();
+  auto points = openvdb::gridPtrCast<openvdb::points::PointDataGrid>(file.readGrid("particles"));
+  file.close();
+  int seen = 0;
+  for (auto leaf = points->tree().cbeginLeaf(); leaf; ++leaf) {
+    const openvdb::points::AttributeHandle<openvdb::Vec3f> position(leaf->constAttributeArray("P"));
+    const openvdb::points::AttributeHandle<openvdb::Vec3f> normal(leaf->constAttributeArray("N"));
+    for (auto index = leaf->beginIndexOn(); index; ++index, ++seen) {
+      const openvdb::Vec3d p =
+          points->indexToWorld(index.getCoord().asVec3d() + position.get(*index));
+      EXPECT_NEAR((p - openvdb::Vec3d(0.5, 0.0, 0.7)).length(), 0.0, 1e-6);
+      EXPECT_NEAR((normal.get(*index) - openvdb::Vec3f(0.0f, 0.0f, 1.0f)).length(), 0.0, 1e-6);
+    }
+  }
+  EXPECT_EQ(seen, 1);
+}
+
 TEST(TestFrameWriter, UnwritableFolderIsAnIoErrorAndLeavesNothing) {
   const Scene scene = parseScene(testing::bubbleScene2D(), "t");
   const Grid<2> grid = sceneGrid<2>(scene);
