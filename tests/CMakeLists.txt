@@ -76,6 +76,7 @@ python_test(regression regression/test_regression.py regression 300 ${BUBBLESIM_
 python_test(stands_alone repository/test_stands_alone.py repository 60 ${PROJECT_SOURCE_DIR})
 python_test(vdb_roundtrip io/test_vdb_roundtrip.py io 300 ${BUBBLESIM_BINARY})
 python_test(report_volumes io/test_report_volumes.py io 300 ${BUBBLESIM_BINARY})
+python_test(preview io/test_preview.py io 120 ${BUBBLESIM_BINARY})
 python_test(scene_schema schema/test_schema.py schema 300 ${PROJECT_SOURCE_DIR}/configs
             ${BUBBLESIM_BINARY})
 python_test(gpu_backend gpu/test_gpu_backend.py gpu 300 ${BUBBLESIM_BINARY})
