@@ -1,6 +1,6 @@
 # ctest labels: unit (gtest), cli (the binary on good and bad input), io (OpenVDB read back with
 # /usr/bin/python3 + pyopenvdb), schema (JSON Schema against configs/), gpu (skips without a GPU),
-# regression (stored results of tests/regression/scenes/).
+# regression (stored results of tests/regression/scenes/), blender (a real Blender; skips without).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -79,6 +79,9 @@ python_test(report_volumes io/test_report_volumes.py io 300 ${BUBBLESIM_BINARY})
 python_test(preview io/test_preview.py io 120 ${BUBBLESIM_BINARY})
 python_test(scene_schema schema/test_schema.py schema 300 ${PROJECT_SOURCE_DIR}/configs
             ${BUBBLESIM_BINARY})
+python_test(blender render/test_blender.py blender 600 ${BUBBLESIM_BINARY})
+# Exit code 77 means "no blender on PATH" (BUBBLESIM_BLENDER=1 bash tools/setup.sh installs it).
+set_tests_properties(blender PROPERTIES SKIP_RETURN_CODE 77)
 python_test(gpu_backend gpu/test_gpu_backend.py gpu 300 ${BUBBLESIM_BINARY})
 # Exit code 77 means "no GPU here": reported as skipped, with the script's message.
 set_tests_properties(gpu_backend PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages bubblesim needs to build, test and plot.
 # Idempotent and non-interactive: packages already present are skipped.
+# BUBBLESIM_BLENDER=1 also installs Blender (large; for tools/blender_frames.py and the ctest
+# label blender, which skips without it).
 set -euo pipefail
 
 packages=(
@@ -12,6 +14,7 @@ packages=(
   python3-matplotlib python3-jsonschema
   clang libclang-rt-dev
 )
+if [[ ${BUBBLESIM_BLENDER:-0} == 1 ]]; then packages+=(blender); fi
 
 missing=()
 for p in "${packages[@]}"; do
