@@ -17,7 +17,7 @@ double enclosedVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid) {
   const double dx = grid.dx();
   double cells = 0.0;
   phi.forEachCell([&](const Index<D>& c) {
-    cells += std::clamp(0.5 - static_cast<double>(phi.value(c)) / dx, 0.0, 1.0);
+    cells += heavisideRamp(phi.value(c), dx);
   });
   return cells * std::pow(dx, D);
 }

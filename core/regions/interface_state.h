@@ -4,6 +4,7 @@
 // clamped to the band r_CP = r_N + 0.5Δx).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -24,7 +25,14 @@ struct InterfaceState {
   std::size_t bytes() const;
 };
 
-// Volume of {φ < 0} by a one-cell linear ramp of the Heaviside (second order for smooth shapes).
+// The cell's share of {φ < 0} by a one-cell linear ramp of the Heaviside: clamp(1/2 − φ/Δx, 0, 1)
+// (second order for smooth shapes). The one measure of a region's volume: the report, the
+// volume control, the volume correction and the topology stage all use it.
+inline double heavisideRamp(float phi, double dx) {
+  return std::clamp(0.5 - static_cast<double>(phi) / dx, 0.0, 1.0);
+}
+
+// Volume of {φ < 0} by heavisideRamp.
 template <int D>
 double enclosedVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid);
 

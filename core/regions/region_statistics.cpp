@@ -49,7 +49,7 @@ std::vector<RegionStatistics<D>> regionStatistics(const InterfaceState<D>& inter
     double weight = 0.0;
     Vec<D> moment = Vec<D>::Zero(), momentum = Vec<D>::Zero();
     phi.forEachCell([&](const Index<D>& c) {
-      const double h = std::clamp(0.5 - static_cast<double>(phi.value(c)) / dx, 0.0, 1.0);
+      const double h = heavisideRamp(phi.value(c), dx);
       if (h == 0.0) return;
       weight += h;
       moment += h * grid.cellCenter(c);

@@ -7,11 +7,6 @@
 namespace bubblesim::cpu {
 namespace {
 
-// The cell's share of {φ < 0} by the one-cell Heaviside ramp (as enclosedVolume).
-double insideFraction(float phi, double dx) {
-  return std::clamp(0.5 - static_cast<double>(phi) / dx, 0.0, 1.0);
-}
-
 // For every stored cell of φ_i, the piece (index into `pieces`) it belongs to: the pieces' own
 // cells, then each cell within the band (φ_i < band) by a breadth-first walk from them, so that
 // a cell goes to the piece fewest face steps away; -1 for the rest.
@@ -115,7 +110,7 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
   for (std::size_t n = 0; n < owner.size(); ++n)
     if (owner[n] >= 0)
       volume[static_cast<std::size_t>(owner[n])] +=
-          insideFraction(phi.data()[n], dx) * std::pow(dx, D);
+          heavisideRamp(phi.data()[n], dx) * std::pow(dx, D);
   auto fragment = [&](std::size_t q) {
     return q > 0 && components.cells[static_cast<std::size_t>(pieces[q])] <
                         static_cast<std::size_t>(min_fragment_cells);

@@ -107,7 +107,7 @@ double correctRegionVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid, 
   if (!(rest_volume > 0.0) || particles.size() == 0) return 0.0;
   double weight = 0.0, ramp_cells = 0.0;
   phi.forEachCell([&](const Index<D>& c) {
-    const double h = std::clamp(0.5 - static_cast<double>(phi.value(c)) / dx, 0.0, 1.0);
+    const double h = heavisideRamp(phi.value(c), dx);
     weight += h;
     if (h > 0.0 && h < 1.0) ramp_cells += 1.0;
   });
