@@ -284,25 +284,17 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
     if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
       throw SceneError(e.pointerOf("merge"),
                        "must be two region names, e.g. [\"bubble_a\", \"bubble_b\"]");
+    int ids[2] = {-1, -1};
     for (std::size_t k = 0; k < 2; ++k) {
       event.merge[k] = names[k].get<std::string>();
-      bool known = event.merge[k] == scene.ambient.name;
-      for (const RegionSpec& r : scene.regions) known = known || r.name == event.merge[k];
-      if (!known)
+      for (int id = 0; id < scene.regionCount(); ++id)
+        if (scene.region(id).name == event.merge[k]) ids[k] = id;
+      if (ids[k] < 0)
         throw SceneError(e.pointerOf("merge") + "/" + std::to_string(k),
                          "names no region of the scene (\"" + event.merge[k] + "\")");
     }
-    if (event.merge[0] == event.merge[1])
-      throw SceneError(e.pointerOf("merge"), "names the same region twice");
-    auto kindOf = [&](const std::string& region) {
-      const RegionSpec& spec =
-          region == scene.ambient.name
-              ? scene.ambient
-              : *std::find_if(scene.regions.begin(), scene.regions.end(),
-                              [&](const RegionSpec& r) { return r.name == region; });
-      return scene.phases[static_cast<std::size_t>(spec.phase)].kind;
-    };
-    if (kindOf(event.merge[0]) != kindOf(event.merge[1]))
+    if (ids[0] == ids[1]) throw SceneError(e.pointerOf("merge"), "names the same region twice");
+    if (scene.phaseOf(ids[0]).kind != scene.phaseOf(ids[1]).kind)
       throw SceneError(e.pointerOf("merge"),
                        "names a gas region and a liquid one: only regions "
                        "of one kind merge (a bubble bursts into gas)");

@@ -42,8 +42,15 @@ std::vector<int> nearestPiece(const RegionalLevelSet<D>& phi, const Grid<D>& gri
   return owner;
 }
 
+// The cells of φ that `owner` gives to piece q become +band (outside).
+template <int D>
+void clearPiece(RegionalLevelSet<D>& phi, const std::vector<int>& owner, int q) {
+  for (std::size_t n = 0; n < owner.size(); ++n)
+    if (owner[n] == q) phi.setStored(n, phi.band());
+}
+
 // A level set over the cells of φ that `owner` gives to piece q (within the band), one cell of
-// margin around them; those cells of φ become +band (outside).
+// margin around them; then those cells of φ are cleared.
 template <int D>
 RegionalLevelSet<D> takePiece(RegionalLevelSet<D>& phi, const Grid<D>& grid,
                               const std::vector<int>& owner, int q) {
@@ -56,10 +63,8 @@ RegionalLevelSet<D> takePiece(RegionalLevelSet<D>& phi, const Grid<D>& grid,
     }
   RegionalLevelSet<D> piece(grid, lo - Index<D>::Ones(), hi + Index<D>::Ones(), phi.band());
   for (std::size_t n = 0; n < owner.size(); ++n)
-    if (owner[n] == q && phi.data()[n] < phi.band()) {
-      piece.set(phi.cellAt(n), phi.data()[n]);
-      phi.setStored(n, phi.band());
-    }
+    if (owner[n] == q && phi.data()[n] < phi.band()) piece.set(phi.cellAt(n), phi.data()[n]);
+  clearPiece(phi, owner, q);
   return piece;
 }
 
@@ -138,7 +143,7 @@ void splitRegion(SimState<D>& state, int id, const RegionComponents& components,
                         "a piece of " + std::to_string(cells) + (cells == 1 ? " cell" : " cells") +
                             ", fewer than /method/topology/min_fragment_cells"});
       if (tracked) removeParticlesAround(state, id, phi, owner, static_cast<int>(q));
-      takePiece(phi, grid, owner, static_cast<int>(q));  // discarded: the fragment goes
+      clearPiece(phi, owner, static_cast<int>(q));
       continue;
     }
     new_phi.push_back(takePiece(phi, grid, owner, static_cast<int>(q)));

@@ -25,19 +25,40 @@ int sceneAncestor(const RegionTable& table, int id) {
 
 template <int D>
 void Topology<D>::initialize(SimState<D>& state) {
+  if (!settings_.merge_liquids) return;
   for (const auto& pair : touchingLiquids(state.interfaces)) initial_contacts_.insert(pair);
 }
 
+// Each rule changes φ_i and leaves χ_G, φ_G stale; the next rule that reads χ_G, and the end of
+// the substep, rebuild them once if anything changed since the last rebuild.
 template <int D>
 void Topology<D>::run(SimState<D>& state, double dt) {
   std::vector<TopologyEvent> events;
-  fireScriptedMerges(state, events);
-  if (!events.empty()) projectOverlapsAndRebuild(state.interfaces);
-  if (settings_.merge_liquids) mergeTouchingLiquids(state, events);
-  if (settings_.burst_after > 0) burstAtTheSurface(state, dt, events);
-  if (settings_.split) splitPieces(state, events);
-  if (!events.empty()) {
+  std::size_t rebuilt = 0;  // events χ_G already reflects
+  const auto rebuild = [&] {
+    if (events.size() == rebuilt) return;
     projectOverlapsAndRebuild(state.interfaces);
+    rebuilt = events.size();
+  };
+  fireScriptedMerges(state, events);
+  if (settings_.merge_liquids) {
+    std::size_t before = 0;
+    do {  // a merge can bring further regions into contact
+      rebuild();
+      before = events.size();
+      mergeTouchingLiquids(state, events);
+    } while (events.size() != before);
+  }
+  if (settings_.burst_after > 0) {
+    rebuild();
+    burstAtTheSurface(state, dt, events);
+  }
+  if (settings_.split) {
+    rebuild();
+    splitPieces(state, events);
+  }
+  rebuild();
+  if (!events.empty()) {
     // What the tracker and the flow cached for this substep describes the old regions.
     state.particle_curvature_substep = -1;
     state.face_density_substep = -1;
@@ -67,23 +88,15 @@ void Topology<D>::fireScriptedMerges(SimState<D>& state, std::vector<TopologyEve
 template <int D>
 void Topology<D>::mergeTouchingLiquids(SimState<D>& state,
                                        std::vector<TopologyEvent>& events) const {
-  for (;;) {
-    const std::vector<std::pair<int, int>> pairs = touchingLiquids(state.interfaces);
-    if (pairs.empty()) return;
-    const RegionTable& table = state.interfaces.table;
-    bool merged = false;
-    for (auto [a, b] : pairs) {
-      const int first = sceneAncestor(table, a), second = sceneAncestor(table, b);
-      if (initial_contacts_.count({std::min(first, second), std::max(first, second)})) continue;
-      a = table.survivorOf(a);
-      b = table.survivorOf(b);
-      if (a == b) continue;
-      if (a > b) std::swap(a, b);
-      events.push_back(mergeRegions(state, a, b, "liquids in contact"));
-      merged = true;
-    }
-    if (!merged) return;
-    projectOverlapsAndRebuild(state.interfaces);
+  const RegionTable& table = state.interfaces.table;
+  for (auto [a, b] : touchingLiquids(state.interfaces)) {
+    const int first = sceneAncestor(table, a), second = sceneAncestor(table, b);
+    if (initial_contacts_.count({std::min(first, second), std::max(first, second)})) continue;
+    a = table.survivorOf(a);
+    b = table.survivorOf(b);
+    if (a == b) continue;
+    if (a > b) std::swap(a, b);
+    events.push_back(mergeRegions(state, a, b, "liquids in contact"));
   }
 }
 
@@ -92,7 +105,6 @@ void Topology<D>::burstAtTheSurface(SimState<D>& state, double dt,
                                     std::vector<TopologyEvent>& events) {
   const std::vector<char> under = underTheFreeSurface(state.interfaces);
   surface_time_.resize(under.size(), 0.0);
-  bool burst = false;
   for (std::size_t id = 1; id < under.size(); ++id) {
     surface_time_[id] = under[id] ? surface_time_[id] + dt : 0.0;
     if (surface_time_[id] < settings_.burst_after) continue;
@@ -100,9 +112,7 @@ void Topology<D>::burstAtTheSurface(SimState<D>& state, double dt,
         mergeRegions(state, 0, static_cast<int>(id),
                      "burst at the free surface after " + numberText(surface_time_[id]) + " s"));
     surface_time_[id] = 0.0;
-    burst = true;
   }
-  if (burst) projectOverlapsAndRebuild(state.interfaces);
 }
 
 template <int D>

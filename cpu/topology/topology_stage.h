@@ -32,6 +32,7 @@ class Topology : public Stage<D> {
  private:
   // The scripted merges of the frame being advanced that have not fired yet.
   void fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events);
+  // One pass over the liquid contacts of the current χ_G (those of the start excepted).
   void mergeTouchingLiquids(SimState<D>& state, std::vector<TopologyEvent>& events) const;
   // Adds dt to the time each bubble has spent under the free surface (0 when it is not) and
   // merges those past burst_after into the ambient.
