@@ -232,6 +232,16 @@ inline constexpr Parameter kMinNeighbours =
         .defaultsTo(0.0)
         .atLeast(0)
         .atMost(64);
+// Departure (docs/method.md §4): a crowded particle farther than this from the surface of its
+// own MLS fit has left the interface (a converging surface flow at a rear stagnation point piles
+// particles into a cloud cells thick); it is removed after reseeding. 0 keeps every particle.
+inline constexpr Parameter kMaxSurfaceOffset =
+    declare("/method/mlsls/max_surface_offset", T::kNumber,
+            "largest distance of a crowded particle from its own MLS surface, cells; default "
+            "defaultMaxSurfaceOffset()")
+        .atLeast(0)
+        .atMost(1)
+        .asInterval(" cells (0: off)");
 // Opt-in: each region's particles move along their normals to hold its volume at V0
 // (docs/method.md §4).
 inline constexpr Parameter kVolumeCorrection =
@@ -316,6 +326,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kMlsRadius,
     &param::kRemovalRadius,
     &param::kMinNeighbours,
+    &param::kMaxSurfaceOffset,
     &param::kVolumeCorrection,
     &param::kTopologySplit,
     &param::kMinFragmentCells,
@@ -338,5 +349,10 @@ inline double defaultRemovalRadius(int particles_per_cell, int dimension) {
   const double spacing = 1.0 / std::pow(particles_per_cell, 1.0 / (dimension - 1));
   return 0.5 * spacing;
 }
+
+// The off-surface rule is on in 3D only: there it takes the rear spike of a rising bubble away
+// (docs/rendering.md); in 2D, where the rear's surface flow converges along one direction
+// only, it made the extremes study's contacts and swirl worse (docs/validation.md).
+constexpr double defaultMaxSurfaceOffset(int dimension) { return dimension == 3 ? 0.25 : 0.0; }
 
 }  // namespace bubblesim

@@ -121,6 +121,7 @@ struct MethodSpec {
   double mls_radius = param::kMlsRadius.number;
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(3), 3);
   int min_neighbours = static_cast<int>(param::kMinNeighbours.number);  // spray rule
+  double max_surface_offset = defaultMaxSurfaceOffset(3);                // cells; 0: off
   bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles to V0
   TopologySpec topology;
 };

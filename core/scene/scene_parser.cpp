@@ -251,6 +251,7 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   m.removal_radius =
       mls.number(param::kRemovalRadius, defaultRemovalRadius(m.particles_per_cell, dimension));
   m.min_neighbours = mls.integer(param::kMinNeighbours);
+  m.max_surface_offset = mls.number(param::kMaxSurfaceOffset, defaultMaxSurfaceOffset(dimension));
   m.volume_correction = mls.boolean(param::kVolumeCorrection);
   mls.rejectUnknownKeys();
   JsonObject topology = o.optionalObject("topology");

@@ -23,6 +23,17 @@
 //   and claims a shell of cells around it through the closest-particle sign, and reseeding
 //   projected new particles onto it: the debris of bubbles broken below the grid's resolution
 //   grew touching bubbles by tens of percent (docs/validation.md, extremes).
+// - off the surface (not in the paper): after reseeding, a crowded particle farther than
+//   max_surface_offset from the surface of its own MLS fit is removed. Nothing pulls a particle
+//   back onto the surface it samples, and where the surface flow converges (the rear stagnation
+//   point of a rising bubble) it piles particles up and stretches the normal direction: the
+//   default scene's rear grew a particle cloud two cells thick by frame 48, whose fits made a
+//   one-column spike of φ (docs/rendering.md). Crowded: more particles within Δx than a flat
+//   interface holds there at n_seed (2 n_seed in 2D, π n_seed in 3D). A smooth surface's
+//   particles sit within 0.05Δx of their fits (the vortex in a box: none beyond 0.1Δx); those of
+//   an under-resolved filament or a corner may sit farther but are not crowded, and removing
+//   them cost a violent swirl 18% of its bubble (the extremes test). Moving every particle onto
+//   its fit instead drifts the surface by the fits' bias each substep (the vortex: +7%).
 // - volume correction (not in the paper): after the correction, each non-ambient region's
 //   particles move along their normals by δ = (V − V0)/A, at most Δx/4, with V the region's
 //   volume by the one-cell Heaviside ramp of φ_i and A = dV/dφ of that measure (the ramp cells
@@ -98,6 +109,35 @@ std::size_t removeIsolatedParticles(const Grid<D>& grid, const MlslsSettings& se
   return before - particles.size();
 }
 
+// Particles within Δx of a particle on a flat interface sampled at n_seed per cell (a segment
+// of 2Δx in 2D, a disc of πΔx² in 3D).
+inline double flatInterfaceCount(int particles_per_cell, int dimension) {
+  return particles_per_cell * (dimension == 2 ? 2.0 : M_PI);
+}
+
+// Whether more than `count` particles lie within Δx of x (the off-surface rule's crowding).
+template <int D>
+bool isCrowded(const NeighbourGrid<D>& bins, const Vec<D>& x, double dx, double count) {
+  int near = 0;
+  bins.forEachWithin(x, dx, [&](std::uint32_t, double) { ++near; });
+  return near > count;
+}
+
+// Off-surface rule (see above): removes the particles flagged in `off_surface` (the old ones;
+// reseeded ones appended after them stay); returns how many.
+template <int D>
+std::size_t removeOffSurface(const std::vector<char>& off_surface, ParticleSet<D>& particles,
+                             std::vector<double>* curvature) {
+  const auto gone = static_cast<std::size_t>(
+      std::count(off_surface.begin(), off_surface.end(), static_cast<char>(1)));
+  if (gone == 0) return 0;
+  std::vector<char> keep(particles.size(), 1);
+  for (std::size_t p = 0; p < off_surface.size(); ++p) keep[p] = off_surface[p] ? 0 : 1;
+  particles.keep(keep);
+  if (curvature) keepFlagged(*curvature, keep);
+  return gone;
+}
+
 // Volume correction (see above): moves region `id`'s particles along their normals towards the
 // rest volume; returns the shift δ in cells (positive: inwards).
 template <int D>
@@ -135,15 +175,24 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
   // does the curvature stage's circle-consistent curvature (one fit, docs/method.md §5). The
   // bins serve the reseeding too: the positions do not change before it.
   const NeighbourGrid<D> old_bins(grid, particles.position);
+  std::vector<char> off_surface;  // per old particle; removed after the reseeding needs them
   {
     std::vector<Vec<D>> normals(particles.size());
     if (curvature) curvature->assign(particles.size(), 0.0);
+    off_surface.assign(particles.size(), 0);
+    const double max_offset = settings.max_surface_offset * dx;
+    const double crowded = flatInterfaceCount(settings.particles_per_cell, D);
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const std::size_t q = static_cast<std::size_t>(p);
       const MlsFit<D> fit =
           fitMls(particles, old_bins, q, settings.mls_radius * dx, dx, MlsExtent::kPoints);
-      normals[q] = projectOntoMls(fit, particles.position[q]).normal;
+      const MlsProjection<D> own = projectOntoMls(fit, particles.position[q]);
+      normals[q] = own.normal;
+      off_surface[q] = max_offset > 0.0 && std::abs(own.distance) > max_offset &&
+                               isCrowded(old_bins, particles.position[q], dx, crowded)
+                           ? 1
+                           : 0;
       if (curvature)
         (*curvature)[q] =
             normals[q].dot(particles.normal[q].normalized()) >= kSharedFitCosine
@@ -191,6 +240,8 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
     counts.reseeded_cells = sparse.size();
   }
 
+  counts.off_surface_removed = removeOffSurface(off_surface, particles, curvature);
+
   // Removal, greedily from the sparsest: a kept particle deletes its neighbours within r_RM,
   // so of two close particles the one with the larger number density goes, and the survivors
   // are at least r_RM apart (a maximal independent set; serial, in a fixed order).
@@ -237,6 +288,7 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
     total.reseeded_cells += c.reseeded_cells;
     total.removed += c.removed;
     total.spray_removed += c.spray_removed;
+    total.off_surface_removed += c.off_surface_removed;
   }
   state.particle_curvature_substep = fit_curvatures_ ? state.substep : -1;
   double largest_shift = 0.0;
@@ -249,6 +301,7 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
   this->diagnostics_ = {{"reseeded_cells", static_cast<double>(total.reseeded_cells)},
                         {"removed", static_cast<double>(total.removed)},
                         {"spray_removed", static_cast<double>(total.spray_removed)},
+                        {"off_surface_removed", static_cast<double>(total.off_surface_removed)},
                         {"volume_shift_cells", largest_shift}};
 }
 

@@ -33,6 +33,7 @@ struct MlslsSettings {
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(2), 2);  // r_RM, cells
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);  // reseeding draws on it
   int min_neighbours = static_cast<int>(param::kMinNeighbours.number);    // spray rule
+  double max_surface_offset = defaultMaxSurfaceOffset(2);                // cells; 0: off
   bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles held at V0
 
   static MlslsSettings fromScene(const Scene& scene);
@@ -166,6 +167,7 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
 struct CorrectionCounts {
   std::size_t reseeded_cells = 0, removed = 0;
   std::size_t spray_removed = 0;  // particles of too few same-facing neighbours (the spray rule)
+  std::size_t off_surface_removed = 0;  // farther than max_surface_offset from their own fit
 };
 template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,

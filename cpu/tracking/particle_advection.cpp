@@ -33,6 +33,7 @@ MlslsSettings MlslsSettings::fromScene(const Scene& scene) {
   s.mls_radius = scene.method.mls_radius;
   s.removal_radius = scene.method.removal_radius;
   s.min_neighbours = scene.method.min_neighbours;
+  s.max_surface_offset = scene.method.max_surface_offset;
   s.volume_correction = scene.method.volume_correction;
   s.seed = scene.seed;
   return s;

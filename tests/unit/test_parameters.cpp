@@ -266,6 +266,8 @@ TEST(TestParameters, ParserResolvesTheTableDefaults) {
   EXPECT_EQ(three.at("/method/mlsls/particles_per_cell"_json_pointer), defaultParticlesPerCell(3));
   EXPECT_EQ(two.at("/method/mlsls/removal_radius"_json_pointer), 0.0625);
   EXPECT_EQ(three.at("/method/mlsls/removal_radius"_json_pointer), 0.125);
+  EXPECT_EQ(two.at("/method/mlsls/max_surface_offset"_json_pointer), 0.0);
+  EXPECT_EQ(three.at("/method/mlsls/max_surface_offset"_json_pointer), 0.25);
 }
 
 // Each bound: the value just outside is rejected at the key's pointer, a closed bound itself
