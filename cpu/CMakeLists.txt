@@ -22,6 +22,7 @@ add_library(bubblesim_cpu STATIC
   topology/region_split.cpp
   topology/region_merge.cpp
   topology/free_surface.cpp
+  topology/smallest_bubble.cpp
   topology/topology_stage.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

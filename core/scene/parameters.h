@@ -277,6 +277,9 @@ inline constexpr Parameter kEvents =
 inline constexpr Parameter kEventFrame =
     declareInteger("/events/*/frame", "the frame at whose first substep the event happens")
         .atLeast(1);
+inline constexpr Parameter kEventEvery =
+    declareInteger("/events/*/every", "frames between the repeats of a \"smallest\" merge")
+        .atLeast(1);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -336,6 +339,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kPressureMaxIterations,
     &param::kEvents,
     &param::kEventFrame,
+    &param::kEventEvery,
 };
 
 // The defaults that depend on the scene. n_seed: 8 along a 2D interface, 16 on a 3D one.

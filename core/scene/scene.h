@@ -99,12 +99,15 @@ struct TopologySpec {
   double burst_after = param::kBurstAfter.number;  // s under the free surface; 0: never
 };
 
-// A scripted event (/events/i): regions merge[0] and merge[1] (scene names, the ambient's
-// included) become one at the first substep of `frame`; the lower region id is kept.
+// A scripted event (/events/i) at the first substep of `frame`: regions merge[0] and merge[1]
+// (scene names, the ambient's included) become one, the lower region id kept; or, with
+// `smallest`, the smallest gas bubble then merges with the bubble it touches most. The parser
+// writes a repeating event ("every") as one EventSpec per frame it fires in.
 struct EventSpec {
   int frame = 1;
-  std::array<std::string, 2> merge;
-  std::string pointer;  // "/events/i", for messages
+  bool smallest = false;
+  std::array<std::string, 2> merge;  // empty with `smallest`
+  std::string pointer;               // "/events/i", for messages
 };
 
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.

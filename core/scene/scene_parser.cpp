@@ -267,10 +267,31 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   o.rejectUnknownKeys();
 }
 
-// One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
-// domain centre.
+// {"frame": F, "merge": "smallest", "every": N}: the smallest bubble merges with a neighbour at
+// frame F and, with "every", at F + N, F + 2N, ... up to the last frame; one EventSpec each.
+void parseSmallestMerge(JsonObject& e, const Scene& scene, EventSpec event,
+                        std::vector<EventSpec>& events) {
+  e.choice("merge", {"smallest"});
+  const int every = e.has("every") ? e.integer(param::kEventEvery) : 0;
+  e.rejectUnknownKeys();
+  int bubbles = 0;
+  for (int id = 1; id < scene.regionCount(); ++id)
+    if (scene.phaseOf(id).kind == PhaseKind::kGas) ++bubbles;
+  if (bubbles < 2)
+    throw SceneError(e.pointerOf("merge"),
+                     "needs at least two gas regions besides the ambient to merge (the scene "
+                     "has " + std::to_string(bubbles) + ")");
+  event.smallest = true;
+  for (int frame = event.frame; frame <= scene.time.frames; frame += every) {
+    event.frame = frame;
+    events.push_back(event);
+    if (every == 0) break;
+  }
+}
+
 // /events: each {"frame": F, "merge": [A, B]} names two regions of the scene and a frame of the
-// run; sorted by frame (stable), as the topology stage fires them.
+// run, or {"frame": F, "merge": "smallest"[, "every": N]}; sorted by frame (stable), as the
+// topology stage fires them.
 std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
   std::vector<EventSpec> events;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -281,10 +302,17 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
     if (event.frame > scene.time.frames)
       throw SceneError(e.pointerOf("frame"), "is past the run's last frame (/time/frames = " +
                                                  std::to_string(scene.time.frames) + ")");
+    if (e.has("merge") && e.raw("merge").is_string()) {
+      parseSmallestMerge(e, scene, event, events);
+      continue;
+    }
+    if (e.has("every"))
+      throw SceneError(e.pointerOf("every"), "repeats only a \"merge\": \"smallest\" event");
     json& names = e.array("merge");
     if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
       throw SceneError(e.pointerOf("merge"),
-                       "must be two region names, e.g. [\"bubble_a\", \"bubble_b\"]");
+                       "must be two region names, e.g. [\"bubble_a\", \"bubble_b\"], or "
+                       "\"smallest\"");
     int ids[2] = {-1, -1};
     for (std::size_t k = 0; k < 2; ++k) {
       event.merge[k] = names[k].get<std::string>();
@@ -307,6 +335,8 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
   return events;
 }
 
+// One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
+// domain centre.
 VelocityFieldSpec parseVelocityField(JsonObject o, const Scene& scene) {
   const int d = scene.dimension;
   VelocityFieldSpec field;

@@ -1,6 +1,8 @@
 #include "cpu/topology/topology_stage.h"
 
 #include <algorithm>
+#include <string>
+#include <tuple>
 #include <utility>
 
 #include "core/scene/number_text.h"
@@ -9,6 +11,7 @@
 #include "cpu/topology/region_components.h"
 #include "cpu/topology/region_merge.h"
 #include "cpu/topology/region_split.h"
+#include "cpu/topology/smallest_bubble.h"
 #include "cpu/tracking/levelset_tracker.h"
 
 namespace bubblesim::cpu {
@@ -40,7 +43,7 @@ void Topology<D>::run(SimState<D>& state, double dt) {
     projectOverlapsAndRebuild(state.interfaces);
     rebuilt = events.size();
   };
-  fireScriptedMerges(state, events);
+  fireScriptedMerges(state, events, rebuild);
   if (settings_.merge_liquids) {
     std::size_t before = 0;
     do {  // a merge can bring further regions into contact
@@ -72,16 +75,25 @@ void Topology<D>::run(SimState<D>& state, double dt) {
 }
 
 template <int D>
-void Topology<D>::fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events) {
+void Topology<D>::fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events,
+                                     const std::function<void()>& rebuild) {
   const RegionTable& table = state.interfaces.table;
   for (std::size_t i = 0; i < events_.size(); ++i) {
     if (fired_[i] || events_[i].frame != state.frame + 1) continue;
     fired_[i] = 1;
-    int a = table.survivorOf(table.find(events_[i].merge[0]));
-    int b = table.survivorOf(table.find(events_[i].merge[1]));
+    int a = -1, b = -1;
+    if (events_[i].smallest) {
+      rebuild();  // the contacts are read from χ_G
+      std::tie(a, b) = smallestBubbleAndNeighbour(state.interfaces);
+      if (a < 0) continue;  // no bubble touches the smallest
+    } else {
+      a = table.survivorOf(table.find(events_[i].merge[0]));
+      b = table.survivorOf(table.find(events_[i].merge[1]));
+    }
     if (a == b) continue;  // already one region
-    if (a > b) std::swap(a, b);
-    events.push_back(mergeRegions(state, a, b, events_[i].pointer));
+    const std::string reason =
+        events_[i].smallest ? events_[i].pointer + ": the smallest bubble" : events_[i].pointer;
+    events.push_back(mergeRegions(state, std::min(a, b), std::max(a, b), reason));
   }
 }
 

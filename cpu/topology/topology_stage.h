@@ -5,6 +5,7 @@
 // When nothing changes it labels the pieces and looks for liquid contacts, and writes nothing.
 #pragma once
 
+#include <functional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -30,8 +31,10 @@ class Topology : public Stage<D> {
   void loadState(const SimState<D>& state, const char*& p, const char* end) override;
 
  private:
-  // The scripted merges of the frame being advanced that have not fired yet.
-  void fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events);
+  // The scripted merges of the frame being advanced that have not fired yet; `rebuild` brings
+  // χ_G up to date with the events so far (a "smallest" merge reads it).
+  void fireScriptedMerges(SimState<D>& state, std::vector<TopologyEvent>& events,
+                          const std::function<void()>& rebuild);
   // One pass over the liquid contacts of the current χ_G (those of the start excepted).
   void mergeTouchingLiquids(SimState<D>& state, std::vector<TopologyEvent>& events) const;
   // Adds dt to the time each bubble has spent under the free surface (0 when it is not) and

@@ -200,6 +200,37 @@ TEST(TestSceneParser, EventsNameRegionsAndFramesOfTheScene) {
   EXPECT_EQ(errorPointer(doc), "/events/0/burst");
 }
 
+// {"merge": "smallest", "every": N}: one event per frame it fires in; it needs two bubbles.
+TEST(TestSceneParser, ASmallestMergeRepeatsEveryNFrames) {
+  json doc = bubbleScene2D();
+  doc["time"] = {{"frames", 9}};
+  doc["events"] = json::parse(R"([{"frame": 3, "merge": "smallest", "every": 3}])");
+  EXPECT_EQ(errorPointer(doc), "/events/0/merge");  // one bubble only
+  EXPECT_NE(errorText(doc).find("at least two gas regions"), std::string::npos);
+  doc["regions"].push_back(json::parse(R"({"name": "other", "phase": "air",
+      "shape": {"type": "circle", "center": [0.2, 0.2], "radius": 0.05}})"));
+  doc["events"].push_back(json::parse(R"({"frame": 4, "merge": ["bubble", "other"]})"));
+  const Scene scene = parseScene(doc, "t");
+  ASSERT_EQ(scene.events.size(), 4u);  // frames 3, 4 (the named merge), 6, 9
+  EXPECT_EQ(scene.events[0].frame, 3);
+  EXPECT_TRUE(scene.events[0].smallest);
+  EXPECT_EQ(scene.events[0].pointer, "/events/0");
+  EXPECT_EQ(scene.events[1].frame, 4);
+  EXPECT_FALSE(scene.events[1].smallest);
+  EXPECT_EQ(scene.events[2].frame, 6);
+  EXPECT_EQ(scene.events[3].frame, 9);
+  doc["events"][0].erase("every");
+  EXPECT_EQ(parseScene(doc, "t").events.size(), 2u);  // once, at frame 3
+  doc["events"][0]["merge"] = "largest";
+  EXPECT_EQ(errorPointer(doc), "/events/0/merge");
+  doc["events"][0]["merge"] = "smallest";
+  doc["events"][0]["every"] = 0;
+  EXPECT_EQ(errorPointer(doc), "/events/0/every");
+  doc["events"][1]["every"] = 2;
+  doc["events"][0]["every"] = 1;
+  EXPECT_EQ(errorPointer(doc), "/events/1/every");  // a named merge does not repeat
+}
+
 TEST(TestSceneParser, ParticleOutputNeedsTheMlslsTracker) {
   json doc = bubbleScene2D();
   doc["output"] = {{"grids", {{"particles", true}}}};

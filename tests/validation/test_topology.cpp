@@ -141,6 +141,35 @@ TEST_P(TestTopology, AScriptedMergeJoinsTwoBubbles) {
   }
 }
 
+// "merge": "smallest" every frame from frame 2: the small bubble merges with the big one it
+// touches, keeping the lower id (the mid one touches the big one too); at frame 3 the smallest
+// left is the far one, which touches no bubble, so nothing happens.
+TEST_P(TestTopology, TheSmallestBubbleMergesWithTheBubbleItTouches) {
+  json doc = bubbleScene(
+      GetParam(),
+      json::array({{{"name", "big"}, {"phase", "air"}, {"shape", circle(0.5, 0.55, 0.14)}},
+                   {{"name", "small"}, {"phase", "air"}, {"shape", circle(0.28, 0.55, 0.08)}},
+                   {{"name", "mid"}, {"phase", "air"}, {"shape", circle(0.75, 0.55, 0.11)}},
+                   {{"name", "far"}, {"phase", "air"}, {"shape", circle(0.5, 0.16, 0.09)}}}));
+  doc["time"]["frames"] = 3;
+  doc["events"] = json::parse(R"([{"frame": 2, "merge": "smallest", "every": 1}])");
+  TopologyRun run(doc);
+  EXPECT_TRUE(run.frame().events.empty());
+  const double before = run.volume(1) + run.volume(2);
+  const FrameStats stats = run.frame();
+  ASSERT_EQ(stats.events.size(), 1u);
+  EXPECT_EQ(stats.events[0].kind, TopologyKind::kMerge);
+  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
+  EXPECT_EQ(stats.events[0].reason, "/events/0: the smallest bubble");
+  EXPECT_LT(stats.events[0].volumes[1], stats.events[0].volumes[0]);
+  EXPECT_EQ(run.table()[2].merged_into, 1);
+  EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005);
+  EXPECT_TRUE(run.table()[3].active());
+  EXPECT_TRUE(run.frame().events.empty());
+  EXPECT_TRUE(run.table()[3].active());
+  EXPECT_TRUE(run.table()[4].active());
+}
+
 // A droplet released above its bath falls in and merges. One substep per frame (fps 500), so
 // that the liquid volume is compared through the substep of the merge: conserved to 0.5%.
 TEST_P(TestTopology, ADropletMeetingItsBathMerges) {
