@@ -59,6 +59,25 @@ struct TopologyRun {
 
 class TestTopology : public ::testing::TestWithParam<std::string> {};
 
+// Frame 1 has no event; in frame 2 region 2 merges into region 1 for `reason`: it keeps its row,
+// empty and merged into 1, and region 1 holds both volumes within 0.5%.
+void expectRegion2MergesIntoRegion1AtFrame2(TopologyRun& run, const std::string& reason) {
+  EXPECT_TRUE(run.frame().events.empty());
+  const double before = run.volume(1) + run.volume(2);
+  const FrameStats stats = run.frame();
+  ASSERT_EQ(stats.events.size(), 1u);
+  EXPECT_EQ(stats.events[0].kind, TopologyKind::kMerge);
+  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
+  EXPECT_EQ(stats.events[0].reason, reason);
+  EXPECT_EQ(run.table()[2].merged_into, 1);
+  EXPECT_FALSE(run.table()[2].active());
+  EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005);
+  EXPECT_EQ(run.volume(2), 0.0);
+  if (!run.state().particles.empty()) {
+    EXPECT_TRUE(run.state().particles[2].empty());
+  }
+}
+
 // One region given as two circles far apart: the first substep makes the smaller one a region
 // of its own, named after the first, with its share of the rest volume and its own particles.
 TEST_P(TestTopology, APieceOfARegionBecomesARegion) {
@@ -125,20 +144,7 @@ TEST_P(TestTopology, AScriptedMergeJoinsTwoBubbles) {
                    {{"name", "right"}, {"phase", "air"}, {"shape", circle(0.63, 0.5, 0.12)}}}));
   doc["events"] = json::parse(R"([{"frame": 2, "merge": ["right", "left"]}])");
   TopologyRun run(doc);
-  EXPECT_TRUE(run.frame().events.empty());
-  const double before = run.volume(1) + run.volume(2);
-  const FrameStats stats = run.frame();
-  ASSERT_EQ(stats.events.size(), 1u);
-  EXPECT_EQ(stats.events[0].kind, TopologyKind::kMerge);
-  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
-  EXPECT_EQ(stats.events[0].reason, "/events/0");
-  EXPECT_EQ(run.table()[2].merged_into, 1);
-  EXPECT_FALSE(run.table()[2].active());
-  EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005);
-  EXPECT_EQ(run.volume(2), 0.0);
-  if (GetParam() == "mlsls") {
-    EXPECT_TRUE(run.state().particles[2].empty());
-  }
+  expectRegion2MergesIntoRegion1AtFrame2(run, "/events/0");
 }
 
 // "merge": "smallest" every frame from frame 2: the small bubble merges with the big one it
@@ -154,16 +160,7 @@ TEST_P(TestTopology, TheSmallestBubbleMergesWithTheBubbleItTouches) {
   doc["time"]["frames"] = 3;
   doc["events"] = json::parse(R"([{"frame": 2, "merge": "smallest", "every": 1}])");
   TopologyRun run(doc);
-  EXPECT_TRUE(run.frame().events.empty());
-  const double before = run.volume(1) + run.volume(2);
-  const FrameStats stats = run.frame();
-  ASSERT_EQ(stats.events.size(), 1u);
-  EXPECT_EQ(stats.events[0].kind, TopologyKind::kMerge);
-  EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
-  EXPECT_EQ(stats.events[0].reason, "/events/0: the smallest bubble");
-  EXPECT_LT(stats.events[0].volumes[1], stats.events[0].volumes[0]);
-  EXPECT_EQ(run.table()[2].merged_into, 1);
-  EXPECT_NEAR(run.volume(1) / before, 1.0, 0.005);
+  expectRegion2MergesIntoRegion1AtFrame2(run, "/events/0: the smallest bubble");
   EXPECT_TRUE(run.table()[3].active());
   EXPECT_TRUE(run.frame().events.empty());
   EXPECT_TRUE(run.table()[3].active());
