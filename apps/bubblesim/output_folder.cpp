@@ -139,7 +139,7 @@ int clearOtherScene(const std::string& folder) {
   const nlohmann::json report = readJson(folder + "/report.json");
   if (report.is_object() && report.contains("frames") && report["frames"].is_array())
     for (const nlohmann::json& row : report["frames"])
-      for (const char* key : {"file", "particles_file"})
+      for (const char* key : {"file", "particles_file", "region_ids_file"})
         if (row.is_object() && row.contains(key) && row[key].is_string())
           removed += removeFile(folder + "/" + baseName(row[key].get<std::string>())) ? 1 : 0;
   for (const auto& checkpoint : listCheckpoints(folder))

@@ -342,7 +342,7 @@ FrameRecord frameRecord(const FrameStats& stats) {
   return record;
 }
 
-// Writes the frame's VDB files (and particles) and records their names and sizes.
+// Writes the frame's VDB files (and particles, region ids) and records their names and sizes.
 template <int D>
 void writeFrameFiles(const FrameWriter<D>& writer, const SimState<D>& state,
                      const FrameStats& stats, const Scene& scene, FrameRecord& record) {
@@ -352,6 +352,10 @@ void writeFrameFiles(const FrameWriter<D>& writer, const SimState<D>& state,
   if (scene.output.particles) {
     record.particles_file = writer.particlesPathFor(stats.frame);
     record.bytes += fileBytes(record.particles_file);
+  }
+  if (scene.output.region_ids) {
+    record.region_ids_file = writer.regionIdsPathFor(stats.frame);
+    record.bytes += fileBytes(record.region_ids_file);
   }
 }
 

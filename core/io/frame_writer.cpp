@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdio>
 #include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <openvdb/openvdb.h>
@@ -140,6 +142,24 @@ class GridCount {
   std::array<int, 3> leaf_res_{1, 1, 1};
 };
 
+// χ_G as an Int32Grid "region": each cell's region id, active where it is not the ambient's (0,
+// the background); "region_names" lists the names in id order.
+template <int D>
+openvdb::Int32Grid::Ptr regionIdGrid(const InterfaceState<D>& interfaces,
+                                     const openvdb::math::Transform::Ptr& transform) {
+  openvdb::Int32Grid::Ptr out = openvdb::Int32Grid::create(0);
+  out->setName("region");
+  out->setTransform(transform);
+  out->setGridClass(openvdb::GRID_UNKNOWN);
+  auto accessor = out->getAccessor();
+  const Grid<D>& grid = interfaces.chi.grid();
+  for (std::size_t n = 0; n < grid.cellCount(); ++n)
+    if (interfaces.chi[n] != 0)
+      accessor.setValue(toCoord<D>(grid.cellFromLinear(n)), interfaces.chi[n]);
+  out->insertMeta("region_names", openvdb::StringMetadata(interfaces.table.namesInIdOrder()));
+  return out;
+}
+
 // Writes `grids` to the hidden temporary file of `path` and reads every grid back (io::File::write
 // does not check the stream); returns the temporary's name. On failure it removes it and throws.
 std::string writeVerifiedTemporary(const std::string& path, const openvdb::GridPtrVec& grids,
@@ -212,6 +232,11 @@ std::string FrameWriter<D>::particlesPathFor(int frame) const {
 }
 
 template <int D>
+std::string FrameWriter<D>::regionIdsPathFor(int frame) const {
+  return folder_ + "/" + fileName(spec_.prefix + "_regions", frame);
+}
+
+template <int D>
 std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const MacField<D>& velocity,
                                   const std::vector<ParticleSet<D>>& particles,
                                   const FrameInfo& info) const {
@@ -258,33 +283,33 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
   meta.insertMeta("up_axis", openvdb::StringMetadata(spec_.z_up ? "z" : "y"));
   meta.insertMeta("bubblesim_version", openvdb::StringMetadata(bubblesimVersion()));
 
-  // The particles go to a file of their own: pyopenvdb's readAll (and some importers) refuse a
-  // file holding a point grid. Both files are written and verified before either is renamed
-  // into place, the particle file first: a frame file implies its particle file, and a frame
-  // that fails to write leaves neither (only a failed rename of the frame file, after the
-  // particle file's, leaves the particle file).
-  const std::string path = pathFor(info.frame);
-  std::string particle_temporary;
+  // The particles and the region ids go to files of their own: pyopenvdb's readAll (and some
+  // importers) refuse a file holding a point grid or an Int32Grid. Every file is written and
+  // verified before any is renamed into place, the side files first: a frame file implies its
+  // side files, and a frame that fails to write leaves none (only a failed rename of the frame
+  // file, after the side files', leaves them).
+  std::vector<std::pair<std::string, openvdb::GridPtrVec>> side;  // path, grids
   if (spec_.particles)
-    particle_temporary = writeVerifiedTemporary(
-        particlesPathFor(info.frame),
-        {particlePointGrid<D>(particles, interfaces.table, impl_->transform, spec_.z_up)}, meta);
-  std::string temporary;
+    side.push_back(
+        {particlesPathFor(info.frame),
+         {particlePointGrid<D>(particles, interfaces.table, impl_->transform, spec_.z_up)}});
+  if (spec_.region_ids)
+    side.push_back({regionIdsPathFor(info.frame), {regionIdGrid<D>(interfaces, impl_->transform)}});
+  const std::string path = pathFor(info.frame);
+  std::vector<std::string> temporaries;  // of side[i], then the frame file's
+  const auto removeAll = [&] {
+    for (const std::string& t : temporaries) std::remove(t.c_str());
+  };
   try {
-    temporary = writeVerifiedTemporary(path, grids, meta);
+    for (const auto& [side_path, side_grids] : side)
+      temporaries.push_back(writeVerifiedTemporary(side_path, side_grids, meta));
+    temporaries.push_back(writeVerifiedTemporary(path, grids, meta));
+    for (std::size_t i = 0; i < side.size(); ++i) commitTemporary(temporaries[i], side[i].first);
   } catch (...) {
-    if (!particle_temporary.empty()) std::remove(particle_temporary.c_str());
+    removeAll();  // the committed ones are gone from their temporary names already
     throw;
   }
-  if (!particle_temporary.empty()) {
-    try {
-      commitTemporary(particle_temporary, particlesPathFor(info.frame));
-    } catch (...) {
-      std::remove(temporary.c_str());
-      throw;
-    }
-  }
-  commitTemporary(temporary, path);
+  commitTemporary(temporaries.back(), path);
   return path;
 }
 
@@ -313,6 +338,10 @@ FrameSizeEstimate estimateFrameSize(const InterfaceState<D>& interfaces, const O
     count.add(
         all_lo, all_hi, [](const Index<D>&) { return true; }, total, 3 * sizeof(float));
   if (spec.particles) count.addParticles(interfaces, particles_per_cell, grid.dx(), total);
+  if (spec.region_ids)
+    count.add(
+        all_lo, all_hi, [&](const Index<D>& c) { return interfaces.chi(c) != 0; }, total,
+        sizeof(std::int32_t));
   return total;
 }
 

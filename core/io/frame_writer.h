@@ -2,7 +2,8 @@
 // "OpenVDB output conventions"): `surface` and optional per-region level sets (GRID_LEVEL_SET,
 // background 3·dx, voxel (i,j,k) at the centre of cell (i,j,k), one shared transform; 2D scenes
 // fill the k = 0 layer) and optional collocated `vel`; with `grids.particles` the MLSLS particles
-// go to <prefix>_particles.<frame:04d>.vdb (core/io/particle_points.h). Each file is written to a
+// go to <prefix>_particles.<frame:04d>.vdb (core/io/particle_points.h), with `grids.region_ids`
+// χ_G to <prefix>_regions.<frame:04d>.vdb (an Int32Grid "region"). Each file is written to a
 // hidden temporary file, re-opened to verify, then renamed into place.
 #pragma once
 
@@ -35,6 +36,7 @@ class FrameWriter {
   static std::string fileName(const std::string& prefix, int frame);
   std::string pathFor(int frame) const;
   std::string particlesPathFor(int frame) const;  // written only with spec.particles
+  std::string regionIdsPathFor(int frame) const;  // written only with spec.region_ids
 
   // Returns the frame file's path; throws IoError naming the file on any failure (no partial
   // file left). `particles` (per region id) are written only with spec.particles.

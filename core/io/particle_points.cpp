@@ -41,9 +41,7 @@ openvdb::points::PointDataGrid::Ptr particlePointGrid(
   vp::populateAttribute(grid->tree(), index->tree(), "region",
                         vp::PointAttributeVector<int>(regions));
   grid->setName("particles");
-  std::string names;
-  for (const RegionInfo& r : table.rows()) names += (names.empty() ? "" : ",") + r.name;
-  grid->insertMeta("region_names", openvdb::StringMetadata(names));
+  grid->insertMeta("region_names", openvdb::StringMetadata(table.namesInIdOrder()));
   return grid;
 }
 

@@ -61,8 +61,9 @@ struct FrameRecord {
   std::vector<EventRecord> events;            // the frame's topology events, in order
   FrameMemory memory;
   std::string file;            // empty when the frame was simulated but not written (--frames)
-  std::string particles_file;  // empty unless output.grids.particles
-  std::uint64_t bytes = 0;     // size of `file` and `particles_file`
+  std::string particles_file;   // empty unless output.grids.particles
+  std::string region_ids_file;  // empty unless output.grids.region_ids
+  std::uint64_t bytes = 0;      // size of `file` and its side files
 };
 
 class RunReport {

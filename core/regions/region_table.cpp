@@ -45,6 +45,12 @@ int RegionTable::survivorOf(int id) const {
   return id;
 }
 
+std::string RegionTable::namesInIdOrder() const {
+  std::string names;
+  for (const RegionInfo& r : rows_) names += (names.empty() ? "" : ",") + r.name;
+  return names;
+}
+
 int RegionTable::find(const std::string& name) const {
   for (const RegionInfo& r : rows_)
     if (r.name == name) return r.id;

@@ -42,6 +42,8 @@ class RegionTable {
   int survivorOf(int id) const;
   // The row with this name, or -1.
   int find(const std::string& name) const;
+  // Every row's name in id order, comma-separated (the frame files' "region_names").
+  std::string namesInIdOrder() const;
 
  private:
   std::vector<RegionInfo> rows_;

@@ -189,6 +189,9 @@ inline constexpr Parameter kGridVelocity =
     declare("/output/grids/velocity", T::kBoolean, "cell-centred velocity").defaultsTo(0.0);
 inline constexpr Parameter kGridParticles =
     declare("/output/grids/particles", T::kBoolean, "MLSLS particles").defaultsTo(0.0);
+inline constexpr Parameter kGridRegionIds =
+    declare("/output/grids/region_ids", T::kBoolean, "the region id of every cell (chi_G)")
+        .defaultsTo(0.0);
 
 // Method. The paper's tracker is the default (issue #4, docs/validation.md).
 inline constexpr Parameter kTracker = declare("/method/tracker", T::kString, "interface tracker")
@@ -321,6 +324,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kGridRegions,
     &param::kGridVelocity,
     &param::kGridParticles,
+    &param::kGridRegionIds,
     &param::kTracker,
     &param::kAdvection,
     &param::kNarrowBand,
@@ -357,6 +361,8 @@ inline double defaultRemovalRadius(int particles_per_cell, int dimension) {
 // The off-surface rule is on in 3D only: there it takes the rear spike of a rising bubble away
 // (docs/rendering.md); in 2D, where the rear's surface flow converges along one direction
 // only, it made the extremes study's contacts and swirl worse (docs/validation.md).
-constexpr double defaultMaxSurfaceOffset(int dimension) { return dimension == 3 ? 0.25 : 0.0; }
+constexpr double defaultMaxSurfaceOffset(int dimension) {
+  return dimension == 3 ? 0.25 : 0.0;
+}
 
 }  // namespace bubblesim

@@ -73,6 +73,7 @@ struct OutputSpec {
   bool regions = param::kGridRegions.number != 0.0;
   bool velocity = param::kGridVelocity.number != 0.0;
   bool particles = param::kGridParticles.number != 0.0;
+  bool region_ids = param::kGridRegionIds.number != 0.0;  // χ_G, to <prefix>_regions.NNNN.vdb
 };
 
 // A velocity field u(x, y, z, t) given as muparser expressions (core/scene/velocity_expression.h).
@@ -124,7 +125,7 @@ struct MethodSpec {
   double mls_radius = param::kMlsRadius.number;
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(3), 3);
   int min_neighbours = static_cast<int>(param::kMinNeighbours.number);  // spray rule
-  double max_surface_offset = defaultMaxSurfaceOffset(3);                // cells; 0: off
+  double max_surface_offset = defaultMaxSurfaceOffset(3);               // cells; 0: off
   bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles to V0
   TopologySpec topology;
 };

@@ -234,6 +234,7 @@ void parseOutput(JsonObject o, OutputSpec& out) {
   out.regions = g.boolean(param::kGridRegions);
   out.velocity = g.boolean(param::kGridVelocity);
   out.particles = g.boolean(param::kGridParticles);
+  out.region_ids = g.boolean(param::kGridRegionIds);
   g.rejectUnknownKeys();
   o.rejectUnknownKeys();
 }
@@ -280,7 +281,8 @@ void parseSmallestMerge(JsonObject& e, const Scene& scene, EventSpec event,
   if (bubbles < 2)
     throw SceneError(e.pointerOf("merge"),
                      "needs at least two gas regions besides the ambient to merge (the scene "
-                     "has " + std::to_string(bubbles) + ")");
+                     "has " +
+                         std::to_string(bubbles) + ")");
   event.smallest = true;
   for (int frame = event.frame; frame <= scene.time.frames; frame += every) {
     event.frame = frame;

@@ -675,6 +675,31 @@ class GoodPaths(CliTestCase):
             grids, _ = vdb.readAll(report["frames"][2]["file"])
             self.assertEqual([g.name for g in grids], ["surface"])
 
+    def test_region_id_output(self):
+        """output.grids.region_ids writes chi_G as an Int32Grid to a file of its own per written
+        frame (listed in report.json, counted in its bytes); the frame stays readable by
+        pyopenvdb's readAll, and --force removes the side files with the run."""
+        scene = tiny(name="ids", output={"prefix": "tinyr", "grids": {"region_ids": True}})
+        _, report = self.run_report(scene, "--frames", "2")
+        out = os.path.join(self.tmp, "out_ids")
+        self.assertEqual(sorted(n for n in os.listdir(out) if n.endswith(".vdb")),
+                         ["tinyr.0002.vdb", "tinyr_regions.0002.vdb"])
+        row = report["frames"][1]
+        self.assertEqual(row["region_ids_file"], os.path.join(out, "tinyr_regions.0002.vdb"))
+        self.assertEqual(row["bytes"], os.path.getsize(row["file"]) +
+                         os.path.getsize(row["region_ids_file"]))
+        info = bubblesim("info", row["region_ids_file"])
+        self.assertEqual(info.returncode, OK, info.stderr)
+        self.assertIn("- region: class unknown, type int32", info.stdout)
+        self.assertIn("region_names = pool,bub", info.stdout)
+        if vdb is not None:
+            grids, _ = vdb.readAll(row["file"])
+            self.assertEqual([g.name for g in grids], ["surface"])
+        path = self.write("other.json", tiny(name="other"))
+        proc = bubblesim("run", path, "--out", out, "--frames", "1", "--force")
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertNotIn("tinyr_regions.0002.vdb", os.listdir(out))
+
     def test_initial_velocity_starts_the_flow(self):
         scene = tiny(name="spun", gravity=[0, 0],
                      velocity={"initial": {"x": "-4*sin(pi*x)^2*sin(2*pi*y)",

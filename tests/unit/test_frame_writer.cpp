@@ -257,9 +257,50 @@ TEST(TestFrameWriter, ParticlesGoToTheirOwnFileAsAPointGrid) {
   EXPECT_GT(with.bytes, without.bytes + 28.0 * static_cast<double>(with.points));
 }
 
+// grids.region_ids: χ_G as an Int32Grid "region" in <prefix>_regions.NNNN.vdb, each cell's
+// region id (the ambient, 0, is the background), the names in the grid's metadata.
+TEST(TestFrameWriter, RegionIdsGoToTheirOwnFileAsAnInt32Grid) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["output"] = {{"grids", {{"region_ids", true}}}};
+  const Scene scene = parseScene(doc, "t");
+  const Grid<2> grid = sceneGrid<2>(scene);
+  const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
+  const std::string folder = freshFolder("writer_region_ids");
+  const FrameWriter<2> writer(folder, scene.output, grid);
+  const std::string path = writer.write(st, MacField<2>(grid), {}, FrameInfo{4, 0.1, "t", "h"});
+  EXPECT_EQ(writer.regionIdsPathFor(4), folder + "/frame_regions.0004.vdb");
+  std::vector<std::string> files = listFolder(folder);
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"frame.0004.vdb", "frame_regions.0004.vdb"}));
+
+  openvdb::initialize();
+  openvdb::io::File frame(path);  // the level sets' file holds no Int32Grid
+  frame.open();
+  EXPECT_FALSE(frame.hasGrid("region"));
+  frame.close();
+  openvdb::io::File file(writer.regionIdsPathFor(4));
+  file.open();
+  EXPECT_EQ(file.getMetadata()->metaValue<int>("frame"), 4);
+  auto region = openvdb::gridPtrCast<openvdb::Int32Grid>(file.readGrid("region"));
+  file.close();
+  ASSERT_TRUE(region);
+  EXPECT_EQ(region->metaValue<std::string>("region_names"), "water,bubble");
+  EXPECT_EQ(region->background(), 0);
+  std::size_t bubble_cells = 0;
+  for (std::size_t n = 0; n < grid.cellCount(); ++n) {
+    const Index<2> c = grid.cellFromLinear(n);
+    EXPECT_EQ(region->tree().getValue(openvdb::Coord(c[0], c[1], 0)), st.chi[n]);
+    if (st.chi[n] == 1) ++bubble_cells;
+  }
+  EXPECT_GT(bubble_cells, 0u);
+  EXPECT_EQ(region->activeVoxelCount(), bubble_cells);
+  const Vec<2> centre = grid.cellCenter(Index<2>(3, 5));
+  EXPECT_NEAR(region->indexToWorld(openvdb::Coord(3, 5, 0)).x(), centre[0], 1e-12);
+}
+
 TEST(TestFrameWriter, AFailedFrameLeavesNoParticleFile) {
   nlohmann::json doc = testing::bubbleScene2D();
-  doc["output"] = {{"grids", {{"particles", true}}}};  // the default tracker, mlsls
+  doc["output"] = {{"grids", {{"particles", true}, {"region_ids", true}}}};  // mlsls
   const Scene scene = parseScene(doc, "t");
   const Grid<2> grid = sceneGrid<2>(scene);
   const InterfaceState<2> st = buildInitialInterfaces<2>(scene, grid);
