@@ -78,6 +78,53 @@ void expectRegion2MergesIntoRegion1AtFrame2(TopologyRun& run, const std::string&
   }
 }
 
+// A dumbbell (two discs of R = 0.12 joined by a neck 0.06 wide, 64²) in a divergence-free flow
+// that squeezes its neck: u = (a w tanh(s), −a (y − ½) sech² s), s = (x − ½)/w, a = 2, w = 0.08.
+// The neck pinches within 24 frames (measured: frame 17 with mlsls, 21 with levelset) and the
+// dumbbell splits into `dumbbell` and `dumbbell.1`, half the volume each; the total volume
+// through the frame of the split stays within 0.5% of the frame before (measured +0.05%, −0.25%).
+TEST_P(TestTopology, ADumbbellPinchedByTheFlowSplitsInTwo) {
+  json doc = bubbleScene(
+      GetParam(),
+      json::array({{{"name", "dumbbell"},
+                    {"phase", "air"},
+                    {"shape",
+                     {{"type", "union"},
+                      {"shapes",
+                       {circle(0.3, 0.5, 0.12),
+                        circle(0.7, 0.5, 0.12),
+                        {{"type", "box"}, {"min", {0.3, 0.47}}, {"max", {0.7, 0.53}}}}}}}}}));
+  doc["domain"]["resolution"] = 64;
+  doc["gravity"] = {0.0, 0.0};
+  doc["time"]["frames"] = 24;
+  doc["velocity"] = {
+      {"prescribed",
+       {{"x", "2*0.08*tanh((x-0.5)/0.08)"}, {"y", "-2*(y-0.5)*(1-tanh((x-0.5)/0.08)^2)"}}}};
+  TopologyRun run(doc);
+  double before = run.volume(1);
+  for (int frame = 1; frame <= 24; ++frame) {
+    const FrameStats stats = run.frame();
+    if (stats.events.empty()) {
+      before = run.volume(1);
+      continue;
+    }
+    ASSERT_EQ(stats.events.size(), 1u) << "frame " << frame;
+    EXPECT_EQ(stats.events[0].kind, TopologyKind::kSplit);
+    EXPECT_EQ(stats.events[0].regions, (std::vector<int>{1, 2}));
+    EXPECT_EQ(run.table()[2].name, "dumbbell.1");
+    EXPECT_EQ(run.table()[2].parent, 1);
+    const double left = run.volume(1), right = run.volume(2);
+    std::printf("  %s: split in frame %d, volume %+.3f%% through it, halves %.6f / %.6f\n",
+                GetParam().c_str(), frame, 100.0 * ((left + right) / before - 1), left, right);
+    EXPECT_GE(frame, 10);  // the neck is three cells wide at the start
+    EXPECT_NEAR((left + right) / before, 1.0, 0.005);
+    EXPECT_NEAR(left / right, 1.0, 0.01);  // the flow is symmetric about x = 1/2
+    EXPECT_NEAR(run.table()[1].rest_volume + run.table()[2].rest_volume, 0.1, 0.002);
+    return;
+  }
+  ADD_FAILURE() << "the neck did not pinch in 24 frames";
+}
+
 // One region given as two circles far apart: the first substep makes the smaller one a region
 // of its own, named after the first, with its share of the rest volume and its own particles.
 TEST_P(TestTopology, APieceOfARegionBecomesARegion) {
