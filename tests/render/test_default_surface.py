@@ -4,8 +4,8 @@ each tracker and check every sixth frame with tools/surface_dips.py from all six
 directions: no column of the bubble's level set reaches more than half a cell beyond the mean of
 its four neighbours. The exact solution is smooth there, and a sphere of 8 cells dips 0.06.
 
-Measured when written (2-core VM): the largest dips over frames 6-48 were 0.23 cells (mlsls)
-and 0.24 (levelset); before the off-surface rule (method.mlsls.max_surface_offset) mlsls
+Measured when written (2-core VM): the largest dips over frames 6-48 were 0.26 cells (mlsls)
+and 0.20 (levelset); before the off-surface rule (method.mlsls.max_surface_offset) mlsls
 reached 0.87 at the rear stagnation point (docs/rendering.md).
 
     /usr/bin/python3 tests/render/test_default_surface.py <path/to/bubblesim>
