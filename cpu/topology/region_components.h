@@ -32,4 +32,21 @@ void forEachFaceNeighbour(const Grid<D>& grid, const Index<D>& c, F&& f) {
     }
 }
 
+// Calls f(first, second) for each of the 2D axis directions from cell c: the χ_G of the face
+// neighbour and of the cell beyond it, -1 outside the grid (a one-cell film between c and a
+// region is first = the film, second = the region).
+template <int D, typename F>
+void forEachFaceAndBeyond(const Field<std::int32_t, D>& chi, const Index<D>& c, F&& f) {
+  const Grid<D>& grid = chi.grid();
+  const auto regionAt = [&](const Index<D>& n) { return grid.containsCell(n) ? chi(n) : -1; };
+  for (int a = 0; a < D; ++a)
+    for (int step : {-1, 1}) {
+      Index<D> n = c;
+      n[a] += step;
+      const int first = regionAt(n);
+      n[a] += step;
+      f(first, first < 0 ? -1 : regionAt(n));
+    }
+}
+
 }  // namespace bubblesim::cpu

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "cpu/topology/region_components.h"
+
 namespace bubblesim::cpu {
 
 namespace {
@@ -36,26 +38,15 @@ std::pair<int, int> smallestBubbleAndNeighbour(const InterfaceState<D>& interfac
   const Grid<D>& grid = interfaces.chi.grid();
   const int smallest = smallestBubble(interfaces);
   if (smallest < 0) return {-1, -1};
-  const auto regionAt = [&](const Index<D>& c) {
-    return grid.containsCell(c) ? interfaces.chi(c) : -1;
-  };
   std::vector<std::size_t> contacts(static_cast<std::size_t>(table.size()), 0);
   for (std::size_t n = 0; n < grid.cellCount(); ++n) {
     if (interfaces.chi[n] != smallest) continue;
-    const Index<D> c = grid.cellFromLinear(n);
-    for (int a = 0; a < D; ++a)
-      for (int step : {-1, 1}) {
-        Index<D> next = c;
-        next[a] += step;
-        int other = regionAt(next);
-        if (other == smallest || other < 0) continue;
-        if (!isBubble(table, other)) {  // a film of one cell between two bubbles?
-          next[a] += step;
-          other = regionAt(next);
-        }
-        if (other != smallest && other >= 0 && isBubble(table, other))
-          ++contacts[static_cast<std::size_t>(other)];
-      }
+    forEachFaceAndBeyond(interfaces.chi, grid.cellFromLinear(n), [&](int first, int second) {
+      if (first == smallest || first < 0) return;
+      const int other = isBubble(table, first) ? first : second;  // or across a one-cell film
+      if (other != smallest && other >= 0 && isBubble(table, other))
+        ++contacts[static_cast<std::size_t>(other)];
+    });
   }
   int neighbour = -1;
   for (int id = 1; id < table.size(); ++id)
