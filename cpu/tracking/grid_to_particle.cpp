@@ -32,8 +32,9 @@
 //   interface holds there at n_seed (2 n_seed in 2D, π n_seed in 3D). A smooth surface's
 //   particles sit within 0.05Δx of their fits (the vortex in a box: none beyond 0.1Δx); those of
 //   an under-resolved filament or a corner may sit farther but are not crowded, and removing
-//   them cost a violent swirl 18% of its bubble (the extremes test). Moving every particle onto
-//   its fit instead drifts the surface by the fits' bias each substep (the vortex: +7%).
+//   them (a variant without the crowding test) cost a violent swirl 18% of its bubble
+//   (tests/stability). Moving every particle onto its fit instead drifts the surface by the
+//   fits' bias each substep (a variant: the vortex at 64² +7%).
 // - volume correction (not in the paper): after the correction, each non-ambient region's
 //   particles move along their normals by δ = (V − V0)/A, at most Δx/4, with V the region's
 //   volume by the one-cell Heaviside ramp of φ_i and A = dV/dφ of that measure (the ramp cells
