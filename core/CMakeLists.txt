@@ -46,6 +46,8 @@ if(BUBBLESIM_FUZZ)
 endif()
 
 add_library(bubblesim_core STATIC
+  regions/ellipsoid_distance.cpp
+  regions/mode_shape_distance.cpp
   regions/shape_sdf.cpp
   regions/region_table.cpp
   regions/topology_event.cpp

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/regions/ellipsoid_distance.h"
+#include "core/regions/mode_shape_distance.h"
+
 namespace bubblesim {
 namespace {
 
@@ -13,13 +16,32 @@ Vec<D> toVec(const Point& p) {
   return v;
 }
 
+// x relative to the ellipsoid's centre, in its own frame.
+template <int D>
+Vec<D> inEllipsoidFrame(const Shape& shape, const Vec<D>& x) {
+  const Vec<D> r = x - toVec<D>(shape.center);
+  Vec<D> y;
+  for (int k = 0; k < D; ++k) y[k] = r.dot(toVec<D>(shape.axes[static_cast<std::size_t>(k)]));
+  return y;
+}
+
+template <int D>
+double sphereSignedDistance(const Shape& shape, const Vec<D>& x) {
+  const Vec<D> r = x - toVec<D>(shape.center);
+  if (shape.mode_n == 0) return r.norm() - shape.radius;
+  const ShapeMode mode{shape.radius, shape.mode_n, shape.mode_amplitude};
+  return modeShapeSignedDistance<D>(mode, toVec<D>(shape.mode_axis), r);
+}
+
 }  // namespace
 
 template <int D>
 double signedDistance(const Shape& shape, const Vec<D>& x) {
   switch (shape.kind) {
     case Shape::Kind::kSphere:
-      return (x - toVec<D>(shape.center)).norm() - shape.radius;
+      return sphereSignedDistance<D>(shape, x);
+    case Shape::Kind::kEllipsoid:
+      return ellipsoidSignedDistance<D>(toVec<D>(shape.semi_axes), inEllipsoidFrame<D>(shape, x));
     case Shape::Kind::kBox: {
       const Vec<D> lo = toVec<D>(shape.min), hi = toVec<D>(shape.max);
       const Vec<D> c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
@@ -47,10 +69,26 @@ template <int D>
 Box<D> boundingBox(const Shape& shape) {
   Box<D> b;
   switch (shape.kind) {
-    case Shape::Kind::kSphere:
-      b.lo = toVec<D>(shape.center).array() - shape.radius;
-      b.hi = toVec<D>(shape.center).array() + shape.radius;
+    case Shape::Kind::kSphere: {
+      const double reach = shape.radius * (1.0 + std::abs(shape.mode_amplitude));  // |P_n| ≤ 1
+      b.lo = toVec<D>(shape.center).array() - reach;
+      b.hi = toVec<D>(shape.center).array() + reach;
       break;
+    }
+    case Shape::Kind::kEllipsoid: {
+      // Along scene axis k the ellipsoid reaches sqrt(Σ_i (e_i · axes[i]_k)²) from its centre.
+      Vec<D> reach = Vec<D>::Zero();
+      for (int i = 0; i < D; ++i)
+        for (int k = 0; k < D; ++k) {
+          const double c = shape.semi_axes[static_cast<std::size_t>(i)] *
+                           shape.axes[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+          reach[k] += c * c;
+        }
+      reach = reach.cwiseSqrt();
+      b.lo = toVec<D>(shape.center) - reach;
+      b.hi = toVec<D>(shape.center) + reach;
+      break;
+    }
     case Shape::Kind::kBox:
       b.lo = toVec<D>(shape.min);
       b.hi = toVec<D>(shape.max);
@@ -91,6 +129,8 @@ const char* shapeTypeName(const Shape& shape) {
       return "box";
     case Shape::Kind::kHalfSpace:
       return "halfspace";
+    case Shape::Kind::kEllipsoid:
+      return "ellipsoid";
     case Shape::Kind::kUnion:
       return "union";
     case Shape::Kind::kDifference:

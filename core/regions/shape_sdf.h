@@ -1,5 +1,5 @@
 // \brief Signed distance (negative inside) and bounding box of a scene Shape in D dimensions.
-// Exact for spheres, boxes and half-spaces; union (min) and difference (max with the negated
+// Exact for spheres (with or without a shape mode), ellipsoids, boxes and half-spaces; union (min) and difference (max with the negated
 // rest) give the correct sign everywhere and the exact distance away from creases.
 #pragma once
 

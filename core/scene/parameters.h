@@ -161,6 +161,17 @@ inline constexpr Parameter kAmbientName =
     declare("/ambient/name", T::kString, "region 0's name").defaultsTo("ambient");
 inline constexpr Parameter kRadius =
     declare("/regions/*/shape/radius", T::kNumber, "sphere or circle radius, m").above(0);
+inline constexpr Parameter kSemiAxes =
+    declare("/regions/*/shape/semi_axes/*", T::kNumber, "ellipsoid semi-axis, m").above(0);
+inline constexpr Parameter kModeNumber =
+    declareInteger("/regions/*/shape/mode/n", "shape mode number n of a sphere or circle")
+        .atLeast(2)
+        .atMost(64);
+inline constexpr Parameter kModeAmplitude =
+    declare("/regions/*/shape/mode/amplitude", T::kNumber, "shape mode amplitude ε (of R)")
+        .atLeast(-0.5)
+        .atMost(0.5)
+        .asInterval(" (a fraction of the radius)");
 
 // Velocity (only when the block is given) and boundary.
 inline constexpr Parameter kVelocityExpression =
@@ -315,6 +326,9 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kViscosity,
     &param::kAmbientName,
     &param::kRadius,
+    &param::kSemiAxes,
+    &param::kModeNumber,
+    &param::kModeAmplitude,
     &param::kVelocityExpression,
     &param::kBoundary,
     &param::kOutputFolder,

@@ -30,10 +30,18 @@ struct Phase {
 
 // Initial shape of a region, built from primitives (signed distance in core/regions/shape_sdf).
 struct Shape {
-  enum class Kind { kSphere, kBox, kHalfSpace, kUnion, kDifference };
+  enum class Kind { kSphere, kBox, kHalfSpace, kEllipsoid, kUnion, kDifference };
   Kind kind = Kind::kSphere;
-  Point center{};  // sphere
+  Point center{};  // sphere, ellipsoid
   double radius = 0.0;
+  // Sphere with a shape mode (mode_n > 0): r(θ) = R(1 + ε cos nθ) in 2D, R(1 + ε P_n(cos θ)) in
+  // 3D, θ the angle from mode_axis (unit).
+  int mode_n = 0;
+  double mode_amplitude = 0.0;
+  Point mode_axis{1.0, 0.0, 0.0};
+  // Ellipsoid: semi_axes[k] along axes[k], a unit vector in the scene frame (rotation applied).
+  Point semi_axes{};
+  std::array<Point, 3> axes{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
   Point min{};  // box
   Point max{};
   Point point{};                // half-space: the region is {x : (x - point)·normal <= 0}

@@ -76,15 +76,27 @@ class Parser {
 
   Shape shape(json& node, const std::string& pointer) const {
     JsonObject o(node, pointer);
-    const std::string type =
-        o.choice("type", {"sphere", "circle", "box", "halfspace", "union", "difference"});
+    const std::string type = o.choice("type", {"sphere", "circle", "ellipsoid", "ellipse", "box",
+                                               "halfspace", "union", "difference"});
+    if (d_ == 3 && (type == "circle" || type == "ellipse"))
+      throw SceneError(o.pointerOf("type"), "\"" + type + "\" is a 2D shape; use \"" +
+                                                (type == "circle" ? "sphere" : "ellipsoid") +
+                                                "\" in 3D");
     Shape s;
     if (type == "sphere" || type == "circle") {
-      if (type == "circle" && d_ == 3)
-        throw SceneError(o.pointerOf("type"), "\"circle\" is a 2D shape; use \"sphere\" in 3D");
       s.kind = Shape::Kind::kSphere;
       s.center = toPoint(o.numbers("center", d_));
       s.radius = o.number(param::kRadius);
+      if (o.has("mode")) shapeMode(o.object("mode"), s);
+    } else if (type == "ellipsoid" || type == "ellipse") {
+      s.kind = Shape::Kind::kEllipsoid;
+      s.center = toPoint(o.numbers("center", d_));
+      const std::vector<double> semi = o.numbers("semi_axes", d_);
+      for (int a = 0; a < d_; ++a)
+        checkRange(param::kSemiAxes, semi[static_cast<std::size_t>(a)],
+                   o.pointerOf("semi_axes") + "/" + std::to_string(a));
+      s.semi_axes = toPoint(semi);
+      if (o.has("rotation")) s.axes = rotatedAxes(o.object("rotation"));
     } else if (type == "box") {
       s.kind = Shape::Kind::kBox;
       s.min = toPoint(o.numbers("min", d_));
@@ -96,12 +108,7 @@ class Parser {
     } else if (type == "halfspace") {
       s.kind = Shape::Kind::kHalfSpace;
       s.point = toPoint(o.numbers("point", d_));
-      s.normal = toPoint(o.numbers("normal", d_));
-      double length = 0.0;
-      for (int a = 0; a < d_; ++a) length += s.normal[a] * s.normal[a];
-      length = std::sqrt(length);
-      if (!(length > 0)) throw SceneError(o.pointerOf("normal"), "must not be the zero vector");
-      for (int a = 0; a < d_; ++a) s.normal[a] /= length;
+      s.normal = unitVector(o, "normal");
     } else {
       s.kind = type == "union" ? Shape::Kind::kUnion : Shape::Kind::kDifference;
       json& list = o.array("shapes");
@@ -114,6 +121,46 @@ class Parser {
     }
     o.rejectUnknownKeys();
     return s;
+  }
+
+  // A direction given with any non-zero length, normalised.
+  Point unitVector(JsonObject& o, const std::string& key) const {
+    Point v = toPoint(o.numbers(key, d_));
+    double length = 0.0;
+    for (int a = 0; a < d_; ++a) length += v[a] * v[a];
+    length = std::sqrt(length);
+    if (!(length > 0)) throw SceneError(o.pointerOf(key), "must not be the zero vector");
+    for (int a = 0; a < d_; ++a) v[a] /= length;
+    return v;
+  }
+
+  // {"n", "amplitude", "axis"}: r = R(1 + ε cos nθ) in 2D, R(1 + ε P_n(cos θ)) in 3D.
+  void shapeMode(JsonObject o, Shape& s) const {
+    s.mode_n = o.integer(param::kModeNumber);
+    s.mode_amplitude = o.number(param::kModeAmplitude);
+    if (o.has("axis")) s.mode_axis = unitVector(o, "axis");
+    o.rejectUnknownKeys();
+  }
+
+  // {"degrees", "axis"}: the ellipsoid's axes turned by `degrees` (counter-clockwise) about
+  // `axis` (3D; default z, the only axis in 2D), by Rodrigues' formula.
+  std::array<Point, 3> rotatedAxes(JsonObject o) const {
+    constexpr double kPi = 3.14159265358979323846;
+    const double angle = o.number("degrees") * kPi / 180.0;
+    Point k{0.0, 0.0, 1.0};
+    if (d_ == 3 && o.has("axis")) k = unitVector(o, "axis");
+    o.rejectUnknownKeys();  // "axis" in 2D is unknown: the plane has one rotation axis
+    const double c = std::cos(angle), sn = std::sin(angle);
+    std::array<Point, 3> axes{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      Point e{0.0, 0.0, 0.0};
+      e[i] = 1.0;
+      const Point k_cross_e{k[1] * e[2] - k[2] * e[1], k[2] * e[0] - k[0] * e[2],
+                            k[0] * e[1] - k[1] * e[0]};
+      for (std::size_t a = 0; a < 3; ++a)
+        axes[i][a] = c * e[a] + sn * k_cross_e[a] + (1.0 - c) * k[i] * k[a];
+    }
+    return axes;
   }
 
   int d_;

@@ -142,13 +142,30 @@ BAD_DOCUMENTS = [
      "/regions/1/shape/center: must be an array of 3 numbers"),
     ("circle_in_3d", edit(base_3d, ("/regions/1/shape/type", "circle")),
      "/regions/1/shape/type: \"circle\" is a 2D shape"),
+    ("ellipse_in_3d", edit(base_3d, ("/regions/1/shape", {
+        "type": "ellipse", "center": [0.5, 0.5, 0.5], "semi_axes": [0.1, 0.2, 0.1]})),
+     "/regions/1/shape/type: \"ellipse\" is a 2D shape"),
+    ("semi_axis_0", edit(base_2d, ("/regions/0/shape", {
+        "type": "ellipse", "center": [0.5, 0.5], "semi_axes": [0.1, 0]})),
+     "/regions/0/shape/semi_axes/1: must be > 0"),
+    ("rotation_axis_in_2d", edit(base_2d, ("/regions/0/shape", {
+        "type": "ellipse", "center": [0.5, 0.5], "semi_axes": [0.1, 0.2],
+        "rotation": {"degrees": 10, "axis": [0, 0, 1]}})),
+     "/regions/0/shape/rotation/axis: unknown key"),
+    ("mode_amplitude_0_6", edit(base_2d, ("/regions/0/shape/mode", {"n": 2, "amplitude": 0.6})),
+     "/regions/0/shape/mode/amplitude: must be within [-0.5, 0.5]"),
+    ("mode_n_1", edit(base_3d, ("/regions/1/shape/mode", {"n": 1, "amplitude": 0.1})),
+     "/regions/1/shape/mode/n: must be >= 2"),
+    ("mode_on_a_box", edit(base_2d, ("/regions/0/shape", {
+        "type": "box", "min": [0.2, 0.2], "max": [0.4, 0.6], "mode": {"n": 2, "amplitude": 0.1}})),
+     "/regions/0/shape/mode: unknown key"),
     ("zero_normal", edit(base_3d, ("/regions/0/shape/shapes/0/normal", [0, 0, 0])),
      "/regions/0/shape/shapes/0/normal: must not be the zero vector"),
     ("difference_of_one", edit(base_3d, ("/regions/0/shape/shapes", [{"type": "sphere",
                                                                       "center": [0.5, 1.5, 0.5],
                                                                       "radius": 0.1}])),
      "/regions/0/shape/shapes: a difference needs at least 2 shapes"),
-    ("unknown_shape_type", edit(base_2d, ("/regions/0/shape/type", "ellipse")),
+    ("unknown_shape_type", edit(base_2d, ("/regions/0/shape/type", "torus")),
      "/regions/0/shape/type: unknown value"),
     ("unknown_boundary_kind", edit(base_3d, ("/boundary/x-", "wall")), "/boundary/x-: unknown value"),
     ("unknown_phase_kind", edit(base_2d, ("/phases/air/kind", "plasma")),
@@ -196,6 +213,17 @@ GOOD_DOCUMENTS = [
     ("resolution_array_float_integral", edit(base_3d, ("/domain/resolution", [8, 16.0, 8]))),
     ("integral_float_count", edit(base_2d, ("/time", {"frames": 2.0}))),
     ("sphere_in_2d", edit(base_2d, ("/regions/0/shape/type", "sphere"))),
+    ("mode_circle", edit(base_2d, ("/regions/0/shape/mode", {"n": 2, "amplitude": -0.5}))),
+    ("mode_sphere_with_axis", edit(base_3d, ("/regions/1/shape/mode", {
+        "n": 64, "amplitude": 0.01, "axis": [0, 2, 0]}))),
+    ("ellipse_rotated", edit(base_2d, ("/regions/0/shape", {
+        "type": "ellipse", "center": [0.5, 0.5], "semi_axes": [0.1, 0.2],
+        "rotation": {"degrees": -30}}))),
+    ("ellipsoid_in_2d", edit(base_2d, ("/regions/0/shape", {
+        "type": "ellipsoid", "center": [0.5, 0.5], "semi_axes": [0.1, 0.2]}))),
+    ("ellipsoid_rotated_3d", edit(base_3d, ("/regions/1/shape", {
+        "type": "ellipsoid", "center": [0.5, 0.5, 0.5], "semi_axes": [0.1, 0.2, 0.15],
+        "rotation": {"degrees": 45, "axis": [1, 1, 0]}}))),
     ("schema_any_value", edit(base_2d, ("/$schema", 42))),
     ("every_top_level_key", edit(base_2d, ("/$schema", "x.json"), ("/name", "a.b-c_D9"), ("/seed", 0),
                                  ("/gravity", [0, 0]), ("/surface_tension", 0),

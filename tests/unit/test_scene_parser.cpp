@@ -149,6 +149,46 @@ TEST(TestSceneParser, ReservedGridNamesAndMissingTypesAreRejected) {
   EXPECT_EQ(errorPointer(doc), "");
 }
 
+TEST(TestSceneParser, EllipsesAndModeShapesAreParsedAndChecked) {
+  json doc = bubbleScene2D();
+  doc["regions"][0]["shape"] = json::parse(R"({"type": "ellipse", "center": [0.5, 0.5],
+      "semi_axes": [0.2, 0.1], "rotation": {"degrees": 90}})");
+  Scene s = parseScene(doc, "t");
+  const Shape& e = s.region(1).shape;
+  ASSERT_EQ(e.kind, Shape::Kind::kEllipsoid);
+  EXPECT_DOUBLE_EQ(e.semi_axes[1], 0.1);
+  EXPECT_NEAR(e.axes[0][0], 0.0, 1e-15);  // the first axis turned onto +y
+  EXPECT_NEAR(e.axes[0][1], 1.0, 1e-15);
+  doc["regions"][0]["shape"]["rotation"]["axis"] = {0, 0, 1};
+  EXPECT_EQ(errorPointer(doc), "/regions/0/shape/rotation/axis");  // 2D: one rotation axis
+  doc["regions"][0]["shape"]["rotation"].erase("axis");
+  doc["regions"][0]["shape"]["semi_axes"] = {0.2, 0.0};
+  EXPECT_EQ(errorPointer(doc), "/regions/0/shape/semi_axes/1");
+
+  doc["regions"][0]["shape"] = json::parse(R"({"type": "circle", "center": [0.5, 0.5],
+      "radius": 0.25, "mode": {"n": 2, "amplitude": 0.05, "axis": [0, 3]}})");
+  s = parseScene(doc, "t");
+  EXPECT_EQ(s.region(1).shape.mode_n, 2);
+  EXPECT_DOUBLE_EQ(s.region(1).shape.mode_amplitude, 0.05);
+  EXPECT_DOUBLE_EQ(s.region(1).shape.mode_axis[1], 1.0);  // normalised
+  doc["regions"][0]["shape"]["mode"]["amplitude"] = 0.7;
+  EXPECT_EQ(errorPointer(doc), "/regions/0/shape/mode/amplitude");
+  doc["regions"][0]["shape"]["mode"]["amplitude"] = 0.05;
+  doc["regions"][0]["shape"]["mode"]["n"] = 1;
+  EXPECT_EQ(errorPointer(doc), "/regions/0/shape/mode/n");
+  doc["regions"][0]["shape"]["mode"].erase("n");
+  EXPECT_EQ(errorPointer(doc), "/regions/0/shape/mode");
+
+  json doc3 = testing::bathScene3D();
+  doc3["regions"].push_back(json::parse(R"({"name": "b", "phase": "air", "shape": {"type":
+      "ellipsoid", "center": [0.5, 0.5, 0.5], "semi_axes": [0.1, 0.2, 0.1],
+      "rotation": {"degrees": 90, "axis": [1, 0, 0]}}})"));
+  const Shape& e3 = parseScene(doc3, "t").regions.back().shape;
+  EXPECT_NEAR(e3.axes[1][2], 1.0, 1e-15);  // y turned onto +z about x
+  doc3["regions"].back()["shape"]["type"] = "ellipse";
+  EXPECT_EQ(errorPointer(doc3), "/regions/1/shape/type");
+}
+
 TEST(TestSceneParser, CircleIsTwoDimensional) {
   json doc = testing::bathScene3D();
   doc["regions"].push_back(json::parse(
