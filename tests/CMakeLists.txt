@@ -64,6 +64,7 @@ endfunction()
 
 set(BUBBLESIM_BINARY $<TARGET_FILE:bubblesim>)
 python_test(hysing_quick validation/test_hysing_quick.py validation 600 ${BUBBLESIM_BINARY})
+python_test(oscillating_drop validation/test_oscillating_drop.py validation 300 ${BUBBLESIM_BINARY})
 python_test(cli cli/test_cli.py cli 300 ${BUBBLESIM_BINARY})
 python_test(cli_output_folder cli/test_output_folder.py cli 300 ${BUBBLESIM_BINARY})
 python_test(cli_messages cli/test_messages.py cli 120 ${BUBBLESIM_BINARY})

@@ -1,5 +1,9 @@
 # Study tools (always built, CPU only): tools/study_*.py run them; results go to docs/validation/.
 add_executable(study_curvature study_curvature.cpp)
+add_executable(study_mode_curvature study_mode_curvature.cpp)
+target_link_libraries(study_mode_curvature PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_core bubblesim_warnings)
+target_compile_definitions(study_mode_curvature PRIVATE BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(study_mode_curvature PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(study_curvature PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_core bubblesim_warnings)
 target_compile_definitions(study_curvature PRIVATE BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(study_curvature PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

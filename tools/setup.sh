@@ -11,7 +11,7 @@ packages=(
   libboost-iostreams-dev libtbb-dev libblosc-dev zlib1g-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev libmuparser-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-matplotlib python3-jsonschema
+  python3-matplotlib python3-jsonschema python3-scipy
   clang libclang-rt-dev
 )
 if [[ ${BUBBLESIM_BLENDER:-0} == 1 ]]; then packages+=(blender); fi
