@@ -10,6 +10,7 @@ add_library(bubblesim_cpu STATIC
   tracking/levelset_advection.cpp
   tracking/redistance.cpp
   tracking/overlap_projection.cpp
+  tracking/height_function_curvature.cpp
   tracking/levelset_curvature.cpp
   tracking/levelset_stages.cpp
   tracking/mls_surface.cpp

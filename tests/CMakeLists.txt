@@ -19,6 +19,7 @@ add_executable(bubblesim_unit_tests
   unit/test_scene_source.cpp
   unit/test_sweep.cpp
   unit/test_shape_sdf.cpp
+  unit/test_height_function_curvature.cpp
   unit/test_initial_interfaces.cpp
   unit/test_time_step_limits.cpp
   unit/test_simulation.cpp

@@ -25,7 +25,7 @@ std::unique_ptr<Stage<D>> levelSetStage(StageId id, const Scene& scene) {
     case StageId::kRedistance:
       return std::make_unique<cpu::LevelSetRedistance<D>>();
     case StageId::kInterfaceCurvature:
-      return std::make_unique<cpu::LevelSetCurvature<D>>();
+      return std::make_unique<cpu::LevelSetCurvature<D>>(scene.method.levelset_curvature);
     default:
       notSupplied(id, TrackerKind::kLevelSet);
   }

@@ -109,6 +109,8 @@ inline constexpr const char* kBoundaryNames[] = {"wall_no_slip", "wall_free_slip
 inline constexpr const char* kTrackerNames[] = {"mlsls", "levelset"};
 inline constexpr const char* kUpAxisNames[] = {"y", "z"};
 inline constexpr const char* kAdvectionNames[] = {"maccormack", "semi_lagrangian"};
+inline constexpr const char* kLevelSetCurvatureNames[] = {"central_differences",
+                                                          "height_functions"};
 
 // Top level.
 inline constexpr Parameter kSeed = declareInteger("/seed", "random seed").defaultsTo(1).atLeast(0);
@@ -212,6 +214,13 @@ inline constexpr Parameter kAdvection =
     declare("/method/advection", T::kString, "velocity advection scheme")
         .defaultsTo("maccormack")
         .oneOf(kAdvectionNames);
+// The levelset tracker's interface curvature (docs/method.md §5): ∇·(∇φ/|∇φ|) by central
+// differences (the paper's appendix-E baseline), or from the heights of the zero set
+// (cpu/tracking/height_function_curvature.h: issue #18's oscillating drop).
+inline constexpr Parameter kLevelSetCurvature =
+    declare("/method/levelset/curvature", T::kString, "levelset tracker's curvature scheme")
+        .defaultsTo("central_differences")
+        .oneOf(kLevelSetCurvatureNames);
 // r_N (docs/method.md §2).
 inline constexpr Parameter kNarrowBand =
     declare("/method/narrow_band", T::kNumber, "narrow band half-width r_N, cells")
@@ -341,6 +350,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kGridRegionIds,
     &param::kTracker,
     &param::kAdvection,
+    &param::kLevelSetCurvature,
     &param::kNarrowBand,
     &param::kVolumeControl,
     &param::kParticlesPerCell,

@@ -58,6 +58,8 @@ struct RegionSpec {
 enum class BoundaryKind { kWallNoSlip, kWallFreeSlip, kOpen };
 
 enum class TrackerKind { kMlsls, kLevelSet };
+// In kLevelSetCurvatureNames' order.
+enum class LevelSetCurvatureScheme { kCentralDifferences, kHeightFunctions };
 
 struct DomainSpec {
   Point origin{};
@@ -125,6 +127,7 @@ struct MethodSpec {
   AdvectionScheme advection = AdvectionScheme::kMacCormack;
   double pressure_tolerance = param::kPressureTolerance.number;  // also the viscosity solve's
   int pressure_max_iterations = static_cast<int>(param::kPressureMaxIterations.number);
+  LevelSetCurvatureScheme levelset_curvature = LevelSetCurvatureScheme::kCentralDifferences;
   double band_cells = param::kNarrowBand.number;  // narrow band r_N in cells (docs/method.md §2)
   bool volume_control = param::kVolumeControl.number != 0.0;  // Kim et al. 2007, per region
   // MLSLS tracker (docs/method.md §3–4): n_seed, r_MLS and r_RM (cells); the dimension's

@@ -291,6 +291,10 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   m.advection = optionIndex(param::kAdvection, o.string(param::kAdvection)) == 0
                     ? AdvectionScheme::kMacCormack
                     : AdvectionScheme::kSemiLagrangian;
+  JsonObject levelset = o.optionalObject("levelset");
+  m.levelset_curvature = static_cast<LevelSetCurvatureScheme>(
+      optionIndex(param::kLevelSetCurvature, levelset.string(param::kLevelSetCurvature)));
+  levelset.rejectUnknownKeys();
   m.band_cells = o.number(param::kNarrowBand);
   m.volume_control = o.boolean(param::kVolumeControl);
   JsonObject mls = o.optionalObject("mlsls");

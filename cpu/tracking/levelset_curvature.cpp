@@ -1,11 +1,15 @@
 // \brief Level-set curvature κ = ∇·(∇φ/|∇φ|) by central differences (the baseline of the paper's
 // appendix E), and the interface-face curvature the projection's jump k·γ·κ uses (docs/method.md
-// §5): at a face between cells of regions a (low side) and b (high side), the average of κ_b and
-// −κ_a linearly interpolated to x_θ, θ = φ_G(lo) / (φ_G(lo) + φ_G(hi)).
+// §5): at a face between cells of regions a (low side) and b (high side), ½(κ_b − κ_a) with κ_r
+// region r's convex-positive curvature at x_θ, θ = φ_G(lo) / (φ_G(lo) + φ_G(hi)): from central
+// differences at lo and hi linearly interpolated to x_θ, or (method.levelset.curvature
+// "height_functions") from the heights of the zero set around x_θ, with central differences
+// where a column has no crossing.
 #include <algorithm>
 #include <cmath>
 
 #include "core/flow/interface_fraction.h"
+#include "cpu/tracking/height_function_curvature.h"
 #include "cpu/tracking/levelset_tracker.h"
 
 namespace bubblesim::cpu {
@@ -47,7 +51,7 @@ double levelSetCurvature(const RegionalLevelSet<D>& phi, const Grid<D>& grid, co
 }
 
 template <int D>
-void computeInterfaceCurvature(SimState<D>& state) {
+void computeInterfaceCurvature(SimState<D>& state, LevelSetCurvatureScheme scheme) {
   const Grid<D>& grid = state.grid;
   const InterfaceState<D>& in = state.interfaces;
   if (state.interface_curvature.grid().cellCount() != grid.cellCount())
@@ -65,18 +69,25 @@ void computeInterfaceCurvature(SimState<D>& state) {
       const int a = in.chi(lo), b = in.chi(hi);
       if (a == b) continue;
       const double theta = interfaceFraction(in.phi_global(lo), in.phi_global(hi));
-      const RegionalLevelSet<D>& phi_a = in.phi[static_cast<std::size_t>(a)];
-      const RegionalLevelSet<D>& phi_b = in.phi[static_cast<std::size_t>(b)];
-      const double at_lo = levelSetCurvature(phi_b, grid, lo) - levelSetCurvature(phi_a, grid, lo);
-      const double at_hi = levelSetCurvature(phi_b, grid, hi) - levelSetCurvature(phi_a, grid, hi);
-      out[f] = static_cast<float>(0.5 * ((1 - theta) * at_lo + theta * at_hi));
+      const Vec<D> x_theta = (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi);
+      double kappa[2];
+      for (int side = 0; side < 2; ++side) {
+        const RegionalLevelSet<D>& phi = in.phi[static_cast<std::size_t>(side == 0 ? a : b)];
+        const std::optional<double> heights = scheme == LevelSetCurvatureScheme::kHeightFunctions
+                                                  ? heightFunctionCurvature(phi, grid, x_theta)
+                                                  : std::nullopt;
+        kappa[side] = heights ? std::clamp(*heights, -1.0 / grid.dx(), 1.0 / grid.dx())
+                              : (1 - theta) * levelSetCurvature(phi, grid, lo) +
+                                    theta * levelSetCurvature(phi, grid, hi);
+      }
+      out[f] = static_cast<float>(0.5 * (kappa[1] - kappa[0]));
     }
   }
 }
 
 template double levelSetCurvature<2>(const RegionalLevelSet<2>&, const Grid<2>&, const Index<2>&);
 template double levelSetCurvature<3>(const RegionalLevelSet<3>&, const Grid<3>&, const Index<3>&);
-template void computeInterfaceCurvature<2>(SimState<2>&);
-template void computeInterfaceCurvature<3>(SimState<3>&);
+template void computeInterfaceCurvature<2>(SimState<2>&, LevelSetCurvatureScheme);
+template void computeInterfaceCurvature<3>(SimState<3>&, LevelSetCurvatureScheme);
 
 }  // namespace bubblesim::cpu

@@ -11,7 +11,7 @@ void LevelSetRedistance<D>::run(SimState<D>& state, double) {
 
 template <int D>
 void LevelSetCurvature<D>::run(SimState<D>& state, double) {
-  computeInterfaceCurvature(state);
+  computeInterfaceCurvature(state, scheme_);
 }
 
 template class LevelSetRedistance<2>;

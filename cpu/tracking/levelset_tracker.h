@@ -39,8 +39,14 @@ class LevelSetRedistance : public Stage<D> {
 template <int D>
 class LevelSetCurvature : public Stage<D> {
  public:
+  explicit LevelSetCurvature(
+      LevelSetCurvatureScheme scheme = LevelSetCurvatureScheme::kCentralDifferences)
+      : scheme_(scheme) {}
   std::string name() const override { return "interface_curvature"; }
   void run(SimState<D>& state, double dt) override;
+
+ private:
+  LevelSetCurvatureScheme scheme_;
 };
 
 // The building blocks, exposed for tests.
@@ -53,6 +59,6 @@ void projectOverlapsAndRebuild(InterfaceState<D>& interfaces);
 template <int D>
 double levelSetCurvature(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const Index<D>& c);
 template <int D>
-void computeInterfaceCurvature(SimState<D>& state);
+void computeInterfaceCurvature(SimState<D>& state, LevelSetCurvatureScheme scheme);
 
 }  // namespace bubblesim::cpu
