@@ -2,7 +2,8 @@
 """Static drop at La = 12000 (docs/references.md §4, Popinet 2009): spurious currents over tau.
 
     /usr/bin/python3 tools/study_static_bubble.py build/bubblesim [--trackers levelset,mlsls]
-        [--resolution 32] [--threads 1] [--dimension 2|3] [--reuse DIR]
+        [--resolution 32] [--threads 1] [--dimension 2|3] [--reuse DIR] [--set P=V ...]
+        [--label NAME]
 
 Runs configs/validation/static_bubble_{2d,3d}.json (D = 0.8, sigma = 1, rho = 1, mu from La,
 to tau = t mu / D^2 = 1) per tracker; from every frame's velocity grid takes max|u| sqrt(D/sigma)
@@ -36,6 +37,8 @@ def main():
     parser.add_argument("--max-seconds", type=float, default=1800)
     parser.add_argument("--dimension", type=int, choices=[2, 3], default=2)
     parser.add_argument("--reuse", help="folder of earlier runs, one subfolder per tracker")
+    parser.add_argument("--set", action="append", default=[], help="extra --set for every run")
+    parser.add_argument("--label", help="output file names; default static_bubble_<D>d")
     args = parser.parse_args()
     name = f"static_bubble_{args.dimension}d"
     scene = os.path.join(ROOT, "configs", "validation", name + ".json")
@@ -52,6 +55,8 @@ def main():
                 command = [args.binary, "run", scene, "--out", out, "--backend", "cpu",
                            "--threads", str(args.threads), "--set", f"/method/tracker={tracker}",
                            "--set", f"/domain/resolution={args.resolution}"]
+                for s in args.set:
+                    command += ["--set", s]
                 failure, wall = study_common.timed_run(command, args.max_seconds)
                 if failure:
                     summary.append((tracker, failure))
@@ -68,6 +73,7 @@ def main():
                             f"{wall:.0f}"))
             print(tracker, summary[-1], flush=True)
     folder = os.path.join(ROOT, "docs", "validation")
+    name = args.label or name
     with open(os.path.join(folder, name + ".csv"), "w") as f:
         f.write("tracker,t,tau,max_u_scaled,area_change\n")
         for r in rows:
