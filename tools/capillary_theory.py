@@ -11,10 +11,13 @@ tangential stress are continuous, and the normal stress jumps by sigma times the
 change (n^2 - 1) eta / R^2 (2D) or (n - 1)(n + 2) eta / R^2 (3D) - make a 5x5 system whose
 determinant vanishes at the complex rate s = -gamma + i omega. This is the normal-mode analysis
 of Miller & Scriven (J. Fluid Mech. 32, 1968) written for both dimensions. Its limits, checked by
-tests/validation/test_capillary_theory.py:
+tests/validation/test_oscillating_drop.py:
   inviscid: omega0^2 = n(n^2 - 1) sigma / ((rho_i + rho_o) R^3)                    (2D)
             omega0^2 = n(n+1)(n-1)(n+2) sigma / (((n+1) rho_i + n rho_o) R^3)        (3D, Lamb)
-  a drop in vacuum, small nu: gamma = 2n(n-1) nu / R^2 (2D), (n-1)(2n+1) nu / R^2 (3D, Lamb).
+  a drop in vacuum, small nu: gamma = 2n(n-1) nu / R^2 (2D), (n-1)(2n+1) nu / R^2 (3D, Lamb);
+  two equal fluids, nu -> 0: the interface's boundary layer, gamma -> n sqrt(nu omega / 2) / (2R)
+  plus the bulk 2n^2 nu / R^2 (2D).
+Densities must be > 0 (the scene format's range starts at 1e-6).
 
     /usr/bin/python3 tools/capillary_theory.py --dimension 2 --radius 0.25 --sigma 1 \
         --rho 1 1 --mu 0.01 0.01 [--n 2]

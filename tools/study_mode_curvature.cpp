@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     const Scene scene = parseScene(doc, "mode_curvature");
     SimState<2> state = makeInitialState<2>(scene);
     const Shape& s = scene.regions.front().shape;
-    cpu::LevelSetCurvature<2>().run(state, 0.0);
+    cpu::LevelSetCurvature<2>(scene.method.levelset_curvature).run(state, 0.0);
     const auto [ls, exact_ls] = modeOfFaces(state, s);
     const cpu::MlslsSettings settings = cpu::MlslsSettings::fromScene(scene);
     cpu::ExactDistance<2> exact = [&scene](int region, const Vec<2>& x) {

@@ -84,7 +84,7 @@ def damped_cosine(t, amplitude, gamma, omega, phase, offset):
 
 def fit_series(times, amps, omega, gamma, a0):
     """(omega, gamma, offset) of a damped cosine through a(t), from the theory's guess."""
-    keep = a0 * np.exp(-gamma * times) > 0.05 * a0
+    keep = np.exp(-gamma * times) > 0.05
     p0 = [a0, gamma, omega, 0.0, 0.0]
     popt, _ = curve_fit(damped_cosine, times[keep], amps[keep], p0=p0, maxfev=20000)
     return popt[2], popt[1], popt[4]

@@ -100,7 +100,7 @@ double sphereError(double ratio, const std::vector<Vec<3>>& directions) {
 
 // A sphere in 3D, with the region's sign: second order along an axis, a face diagonal and a
 // generic direction. Near the body diagonal (both slopes of the graph near 1) the 3×3 stencil
-// converges late: 8.2%, 3.8%, 0.57% at R/Δx = 8, 16, 32.
+// converges late: 0.6% at R/Δx = 32 (several percent at 8 and 16).
 TEST(TestHeightFunctionCurvature, SphereGivesTwoOverRWithTheRegionsSign) {
   const std::vector<Vec<3>> generic = {Vec<3>(1, 0, 0), Vec<3>(0, -1, 0), Vec<3>(1, 0, 1),
                                        Vec<3>(-0.3, 0.8, 0.52)};
@@ -112,8 +112,8 @@ TEST(TestHeightFunctionCurvature, SphereGivesTwoOverRWithTheRegionsSign) {
   EXPECT_LT(diagonal, 1e-2);
 }
 
-// A sheet one cell thick has no crossing of the right orientation within reach in some column:
-// no curvature, and the caller falls back to central differences.
+// A disc of 1.2 cells: a neighbouring column misses it, so there is no curvature and the caller
+// falls back to central differences.
 TEST(TestHeightFunctionCurvature, NoCrossingInAColumnGivesNone) {
   const int n = 32;
   const Grid<2> grid(Vec<2>::Zero(), 1.0 / n, Index<2>::Constant(n));

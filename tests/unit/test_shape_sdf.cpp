@@ -125,7 +125,9 @@ TEST(TestShapeSdf, EllipsoidDistanceIsAttainedAndMinimal) {
 }
 
 TEST(TestShapeSdf, ModeShapeDistanceMatchesADenseSampleOfTheCurve) {
-  for (const auto& [n, eps] : {std::pair{2, 0.05}, std::pair{3, -0.2}, std::pair{8, 0.02}}) {
+  // The scene format's extremes included: n up to 64, |ε| up to 0.5.
+  for (const auto& [n, eps] : {std::pair{2, 0.05}, std::pair{3, -0.2}, std::pair{8, 0.02},
+                               std::pair{2, 0.5}, std::pair{64, 0.01}, std::pair{64, -0.5}}) {
     const double r = 0.25;
     const ShapeMode mode{r, n, eps};
     const Shape s = modeSphere({0, 0, 0}, r, n, eps, {0, 1, 0});  // θ from +y

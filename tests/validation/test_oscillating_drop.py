@@ -49,6 +49,15 @@ class TheoryLimits(unittest.TestCase):
                 lamb = (2 * n * (n - 1) if dimension == 2 else (n - 1) * (2 * n + 1)) * nu / radius ** 2
                 self.assertLess(abs(gamma / lamb - 1), 0.015, (dimension, n, gamma, lamb))
 
+    def test_equal_fluids_damp_at_the_boundary_layer_rate(self):
+        # nu -> 0 with rho, mu equal on both sides: a Stokes layer on each side of the interface
+        # (velocity jump 2 n A R^{n-1}, thickness sqrt(2 nu / omega)) plus the bulk 2 n^2 nu/R^2
+        radius, n = 0.25, 2
+        for nu in (1e-6, 1e-7):
+            _, omega, gamma = capillary_theory.damped_mode(2, n, radius, 1.0, (1.0, 1.0), (nu, nu))
+            layer = n * math.sqrt(nu * omega / 2) / (2 * radius) + 2 * n * n * nu / radius ** 2
+            self.assertLess(abs(gamma / layer - 1), 0.015, (nu, gamma, layer))
+
     def test_inviscid_frequencies_are_lambs_formulas(self):
         # 2D: n(n^2-1) sigma / ((rho_i + rho_o) R^3); 3D: 24 sigma / (3 rho_i + 2 rho_o) R^3, n = 2
         self.assertAlmostEqual(capillary_theory.inviscid_frequency(2, 2, 0.25, 1.0, 1.0, 1.0),
@@ -71,7 +80,8 @@ class QuickDrop(unittest.TestCase):
                 times, amps = self.run_drop(scene_file, p, tracker, frames=1, fps=1e5)
                 self.assertLess(abs(amps[1] / amps[0] - 1), 0.01, "the first frame's shape")
                 times, amps = self.run_drop(scene_file, p, tracker, frames, p["fps"])
-                self.assertLess(amps.min(), -0.5 * amps[0], "swings through round")
+                swing = amps / amps[0]  # the scene's amplitude may have either sign
+                self.assertLess(swing.min(), -0.5, "swings through round")
                 omega, gamma, _ = study.fit_series(times, amps, omega_th, gamma_th, amps[0])
                 print(f"{tracker}: omega {omega:.4g} ({omega / omega_th - 1:+.2%}), "
                       f"gamma {gamma:.3g} (theory {gamma_th:.3g})")
