@@ -5,16 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "cpu/tracking/level_set_sampling.h"
+
 namespace bubblesim::cpu {
 namespace {
 
 constexpr int kReach = 4;  // cells searched along a column on either side of x
-
-template <int D>
-double valueAt(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Index<D> k) {
-  for (int a = 0; a < D; ++a) k[a] = std::clamp(k[a], 0, grid.resolution()[a] - 1);
-  return static_cast<double>(phi.value(k));
-}
 
 // The axis along which φ changes most at x (central differences at the nearest cell), and the
 // sign of φ's change along it (+1: the region lies towards −m).
@@ -26,7 +22,7 @@ void dominantAxis(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const Ind
     Index<D> p = c, q = c;
     p[a] += 1;
     q[a] -= 1;
-    const double g = valueAt(phi, grid, p) - valueAt(phi, grid, q);
+    const double g = clampedValue(phi, grid, p) - clampedValue(phi, grid, q);
     if (std::abs(g) > best) {
       best = std::abs(g);
       m = a;
@@ -47,7 +43,7 @@ double crossingFraction(const RegionalLevelSet<D>& phi, const Grid<D>& grid, con
   before[m] -= 1;
   after[m] += 2;
   if (before[m] < 0 || after[m] >= grid.resolution()[m]) return linear;
-  const double p0 = valueAt(phi, grid, before), p3 = valueAt(phi, grid, after);
+  const double p0 = clampedValue(phi, grid, before), p3 = clampedValue(phi, grid, after);
   const double band = static_cast<double>(phi.band());
   if (std::abs(p0) >= band || std::abs(p3) >= band) return linear;
   // Lagrange cubic through t = −1, 0, 1, 2.
@@ -78,7 +74,7 @@ std::optional<double> columnHeight(const RegionalLevelSet<D>& phi, const Grid<D>
     lo[m] = k;
     hi[m] = k + 1;
     if (lo[m] < 0 || hi[m] >= grid.resolution()[m]) continue;
-    const double a = valueAt(phi, grid, lo), b = valueAt(phi, grid, hi);
+    const double a = clampedValue(phi, grid, lo), b = clampedValue(phi, grid, hi);
     const bool crossing = sign > 0 ? (a < 0 && b >= 0) : (a >= 0 && b < 0);
     if (!crossing) continue;
     const double h = grid.cellCenter(lo)[m] + crossingFraction(phi, grid, lo, m, a, b) * grid.dx();

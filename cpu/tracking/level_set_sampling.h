@@ -4,11 +4,19 @@
 // up over thousands of substeps), cubic interpolation keeps the MLS reconstruction's accuracy.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/regions/regional_level_set.h"
 
 namespace bubblesim::cpu {
+
+// φ at cell c, c clamped to the grid (outside the stored box: +band, RegionalLevelSet::value).
+template <int D>
+double clampedValue(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Index<D> c) {
+  for (int a = 0; a < D; ++a) c[a] = std::clamp(c[a], 0, grid.resolution()[a] - 1);
+  return static_cast<double>(phi.value(c));
+}
 
 // Catmull-Rom weights of the samples at -1, 0, 1, 2 for t in [0, 1], and their derivatives.
 inline void catmullRomWeights(double t, double w[4], double dw[4]) {
@@ -40,10 +48,7 @@ double sampleLevelSet(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const
   gradient.setZero();
   Index<D> k = Index<D>::Zero();  // stencil offset 0..3 per axis
   while (true) {
-    Index<D> c;
-    for (int a = 0; a < D; ++a)
-      c[a] = std::min(std::max(base[a] + k[a] - 1, 0), grid.resolution()[a] - 1);
-    const double v = phi.value(c);
+    const double v = clampedValue(phi, grid, Index<D>(base + k - Index<D>::Ones()));
     double weight = 1.0;
     for (int a = 0; a < D; ++a) weight *= w[a][k[a]];
     value += weight * v;

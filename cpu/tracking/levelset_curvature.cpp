@@ -10,6 +10,7 @@
 
 #include "core/flow/interface_fraction.h"
 #include "cpu/tracking/height_function_curvature.h"
+#include "cpu/tracking/level_set_sampling.h"
 #include "cpu/tracking/levelset_tracker.h"
 
 namespace bubblesim::cpu {
@@ -17,10 +18,7 @@ namespace bubblesim::cpu {
 template <int D>
 double levelSetCurvature(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const Index<D>& c) {
   const double dx = grid.dx();
-  auto at = [&](Index<D> k) {
-    for (int a = 0; a < D; ++a) k[a] = std::clamp(k[a], 0, grid.resolution()[a] - 1);
-    return static_cast<double>(phi.value(k));
-  };
+  const auto at = [&](const Index<D>& k) { return clampedValue(phi, grid, k); };
   const double centre = at(c);
   double g[D], h[D][D];
   for (int a = 0; a < D; ++a) {
