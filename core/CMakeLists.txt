@@ -17,6 +17,7 @@ set_target_properties(bubblesim_muparser PROPERTIES
 # The scene format on its own, without Eigen, OpenMP or OpenVDB: all the fuzz build
 # (BUBBLESIM_FUZZ, tools/fuzz.sh) compiles.
 add_library(bubblesim_scene STATIC
+  io/regular_file.cpp
   scene/json_object.cpp
   scene/scene.cpp
   scene/quality_preset.cpp

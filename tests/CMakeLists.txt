@@ -70,6 +70,7 @@ python_test(cli cli/test_cli.py cli 300 ${BUBBLESIM_BINARY})
 python_test(cli_output_folder cli/test_output_folder.py cli 300 ${BUBBLESIM_BINARY})
 python_test(cli_messages cli/test_messages.py cli 120 ${BUBBLESIM_BINARY})
 python_test(cli_disk_full cli/test_disk_full.py cli 240 ${BUBBLESIM_BINARY})
+python_test(cli_handed_files cli/test_handed_files.py cli 120 ${BUBBLESIM_BINARY})
 python_test(stability_extremes stability/test_extremes.py validation 600 ${BUBBLESIM_BINARY})
 python_test(examples examples/test_examples.py validation 300 ${BUBBLESIM_BINARY})
 # Tiny scenes whose last frames are stored in tests/regression/expected/ and compared within

@@ -1,9 +1,13 @@
 // \brief Messages a person reads: a word longer than kLongestWord characters (a path, a number
-// someone pasted) keeps its start and end around "...", so one line stays one line.
+// someone pasted) keeps its start and end around "...", and control characters or bytes that
+// are not UTF-8 (from a damaged file or a pasted name) are shown as \xNN, so one line stays one
+// readable line.
 #pragma once
 
 #include <cstddef>
 #include <string>
+
+#include "core/io/printable_text.h"
 
 namespace bubblesim {
 
@@ -26,7 +30,7 @@ inline std::string readableMessage(const std::string& text) {
     out += ' ';
     start = space + 1;
   }
-  return out;
+  return printableText(out);
 }
 
 }  // namespace bubblesim

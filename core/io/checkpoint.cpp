@@ -9,9 +9,11 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "core/io/atomic_file.h"
 #include "core/io/io_error.h"
+#include "core/io/regular_file.h"
 #include "core/sim/state_bytes.h"
 
 namespace bubblesim {
@@ -26,6 +28,18 @@ std::uint64_t fnv1a64(const char* data, std::size_t n) {
     h *= 0x100000001b3ull;
   }
   return h;
+}
+
+// Version 3's checksum covers the scene hash and the frame with the payload, so a damaged
+// header reads as damaged, not as another scene's checkpoint; version 2's covered the payload.
+std::uint64_t checkpointChecksum(std::uint32_t version, const std::string& scene_hash, int frame,
+                                 const char* payload, std::size_t size) {
+  if (version == 2) return fnv1a64(payload, size);
+  std::vector<char> covered;
+  state_bytes::putString(covered, scene_hash);
+  state_bytes::put<std::int32_t>(covered, frame);
+  covered.insert(covered.end(), payload, payload + size);
+  return fnv1a64(covered.data(), covered.size());
 }
 
 }  // namespace
@@ -47,7 +61,8 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
   putString(bytes, c.scene_hash);
   put<std::int32_t>(bytes, c.frame);
   put<std::uint64_t>(bytes, c.payload.size());
-  put<std::uint64_t>(bytes, fnv1a64(c.payload.data(), c.payload.size()));
+  put<std::uint64_t>(bytes, checkpointChecksum(kCheckpointVersion, c.scene_hash, c.frame,
+                                               c.payload.data(), c.payload.size()));
   bytes.insert(bytes.end(), c.payload.begin(), c.payload.end());
 
   writeFileAtomically(path, bytes.data(), bytes.size(), Durability::kSynced);
@@ -55,10 +70,14 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
 
 Checkpoint readCheckpoint(const std::string& path) {
   using namespace state_bytes;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError("cannot be read: " + std::string(std::strerror(errno)));
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
+  std::string bytes;
+  try {
+    // A folder, a FIFO or a link to /dev/zero in a checkpoint's place is not read.
+    bytes = readRegularFile(path, std::numeric_limits<std::uint64_t>::max());
+  } catch (const FileReadError& e) {
+    throw CheckpointError(e.kind == FileKind::kFolder ? "is a folder, not a checkpoint file"
+                                                      : e.what());
+  }
   const char* p = bytes.data();
   const char* end = p + bytes.size();
   if (bytes.size() < 4 || !std::equal(kMagic, kMagic + 4, p))
@@ -67,8 +86,9 @@ Checkpoint readCheckpoint(const std::string& path) {
   Checkpoint c;
   try {
     const auto version = get<std::uint32_t>(p, end);
-    if (version != kCheckpointVersion)
+    if (version != kCheckpointVersion && version != kOldestCheckpointVersion)
       throw CheckpointError("format version " + std::to_string(version) + ", this build reads " +
+                            std::to_string(kOldestCheckpointVersion) + " to " +
                             std::to_string(kCheckpointVersion));
     c.scene_hash = getString(p, end);
     c.frame = get<std::int32_t>(p, end);
@@ -78,13 +98,29 @@ Checkpoint readCheckpoint(const std::string& path) {
       throw CheckpointError("truncated or padded: payload of " +
                             std::to_string(static_cast<std::uint64_t>(end - p)) + " bytes, " +
                             std::to_string(size) + " expected");
-    if (fnv1a64(p, static_cast<std::size_t>(size)) != checksum)
+    if (checkpointChecksum(version, c.scene_hash, c.frame, p, static_cast<std::size_t>(size)) !=
+        checksum)
       throw CheckpointError("checksum mismatch (damaged)");
     c.payload.assign(p, end);
   } catch (const StateFormatError&) {
     throw CheckpointError("truncated header");
   }
   return c;
+}
+
+std::string checkpointSceneHash(const std::string& path) {
+  using namespace state_bytes;
+  constexpr std::size_t kHeaderStart = 4 + 4 + 8 + 64;  // magic, version, length, a hash
+  const std::string start = regularFileStart(path, kHeaderStart);
+  const char* p = start.data();
+  const char* end = p + start.size();
+  if (start.size() < 8 || !std::equal(kMagic, kMagic + 4, p)) return {};
+  p += 8;
+  try {
+    return getString(p, end);
+  } catch (const StateFormatError&) {
+    return {};
+  }
 }
 
 std::vector<std::pair<int, std::string>> listCheckpoints(const std::string& out) {

@@ -1,7 +1,8 @@
 // \brief Checkpoint files `<out>/checkpoints/ckpt.<frame:04d>.bin` (docs/batch.md "Checkpoint and
 // resume"): the magic "BSCK", a format version, the scene hash, the frame, the payload size and
-// its FNV-1a 64 checksum, then the payload (Simulation<D>::saveState). Written to a temporary
-// file, fsync'ed and renamed into place, so a reader or a resumed run never sees half a file.
+// the FNV-1a 64 checksum of the scene hash, frame and payload, then the payload
+// (Simulation<D>::saveState). Written to a temporary file, fsync'ed and renamed into place, so a
+// reader or a resumed run never sees half a file.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +14,9 @@
 namespace bubblesim {
 
 // 2: the region table is saved whole (names, parents, merges), for the topology stage.
-constexpr std::uint32_t kCheckpointVersion = 2;
+// 3: the checksum covers the scene hash and the frame too. Version 2 files are still read.
+constexpr std::uint32_t kCheckpointVersion = 3;
+constexpr std::uint32_t kOldestCheckpointVersion = 2;
 
 // A checkpoint that cannot be used: bad magic or version, truncated, wrong checksum.
 class CheckpointError : public std::runtime_error {
@@ -35,6 +38,10 @@ void writeCheckpoint(const std::string& path, const Checkpoint& checkpoint);
 
 // Reads and validates; throws CheckpointError saying what is wrong (the path is the caller's).
 Checkpoint readCheckpoint(const std::string& path);
+
+// The scene hash in a checkpoint's header, read without the rest of the file (unchecked: a
+// hint of whose checkpoint it is); empty when the file is no checkpoint.
+std::string checkpointSceneHash(const std::string& path);
 
 // (frame, path) of every ckpt.<frame>.bin in <out>/checkpoints, newest (highest frame) first.
 std::vector<std::pair<int, std::string>> listCheckpoints(const std::string& out);

@@ -1,7 +1,5 @@
 #include "core/io/vdb_info.h"
 
-#include <sys/stat.h>
-
 #include <sstream>
 
 #include <openvdb/openvdb.h>
@@ -10,6 +8,8 @@
 
 #include "core/io/io_error.h"
 #include "core/io/isolated_call.h"
+#include "core/io/printable_text.h"
+#include "core/io/regular_file.h"
 #include "core/io/vdb_structure.h"
 #include "core/scene/scene_source.h"
 
@@ -25,9 +25,12 @@ constexpr std::uint64_t kReaderBytesPerCpuSecond = std::uint64_t{4} << 20;
 // A metadata value or a library message is quoted up to this many characters.
 constexpr std::size_t kLongestQuote = 200;
 
+// What the file holds, printable (a control character or an ANSI escape in a grid name or a
+// metadata value is shown as \xNN) and cut.
 std::string quoted(const std::string& text) {
-  if (text.size() <= kLongestQuote) return text;
-  return text.substr(0, kLongestQuote) + "... (" + std::to_string(text.size()) + " characters)";
+  if (text.size() <= kLongestQuote) return printableText(text);
+  return printableText(text.substr(0, kLongestQuote)) + "... (" + std::to_string(text.size()) +
+         " characters)";
 }
 
 void printMeta(const openvdb::MetaMap& meta, const std::string& indent, std::ostream& out) {
@@ -49,7 +52,7 @@ std::string describeWithOpenVdb(const std::string& path) {
     out << "  grids: " << grids->size() << "\n";
     for (const auto& g : *grids) {
       const openvdb::CoordBBox ibox = g->evalActiveVoxelBoundingBox();
-      out << "  - " << g->getName() << ": class "
+      out << "  - " << quoted(g->getName()) << ": class "
           << openvdb::GridBase::gridClassToString(g->getGridClass()) << ", type " << g->valueType()
           << ", voxel size " << g->voxelSize()[0] << ", active voxels " << g->activeVoxelCount()
           << "\n";
@@ -65,7 +68,7 @@ std::string describeWithOpenVdb(const std::string& path) {
         out << "    points " << openvdb::points::pointCount(points->tree()) << ", attributes";
         if (auto leaf = points->tree().cbeginLeaf())
           for (const auto& [name, index] : leaf->attributeSet().descriptor().map())
-            out << " " << name;
+            out << " " << quoted(name);
         out << "\n";
       }
       printMeta(*g, "    ", out);
@@ -78,23 +81,32 @@ std::string describeWithOpenVdb(const std::string& path) {
 }  // namespace
 
 void describeVdbFile(const std::string& path, std::ostream& out) {
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": no such file");
-  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a VDB file");
+  std::uint64_t size = 0;
+  switch (fileKind(path, &size)) {
+    case FileKind::kMissing:
+      throw InputError(path + ": no such file");
+    case FileKind::kFolder:
+      throw InputError(path + ": is a folder, not a VDB file");
+    case FileKind::kOther:
+      throw InputError(path + ": " + fileKindProblem(FileKind::kOther) + ", not a VDB file");
+    case FileKind::kRegular:
+      break;
+  }
   checkVdbStructure(path);  // before OpenVDB sizes anything from the file's bytes
   // OpenVDB trusts the sizes inside a grid's data (a damaged one overflows its buffers), so it
   // reads in a process of its own with bounded memory and CPU time.
   openvdb::initialize();  // once, before the fork: the reader process inherits the registry
   IsolationLimits limits;
-  limits.memory_bytes =
-      kReaderBaseMemory + kReaderMemoryPerFileByte * static_cast<std::uint64_t>(info.st_size);
-  limits.cpu_seconds =
-      1 + static_cast<unsigned>(static_cast<std::uint64_t>(info.st_size) / kReaderBytesPerCpuSecond);
+  limits.memory_bytes = kReaderBaseMemory + kReaderMemoryPerFileByte * size;
+  limits.cpu_seconds = 1 + static_cast<unsigned>(size / kReaderBytesPerCpuSecond);
   const IsolatedOutcome read = runIsolated([&path] { return describeWithOpenVdb(path); }, limits);
   const std::string refused = path + ": not a readable OpenVDB file (";
   switch (read.kind) {
-    case IsolatedOutcome::Kind::kReturned: out << read.text; return;
-    case IsolatedOutcome::Kind::kThrew: throw IoError(refused + quoted(read.text) + ")");
+    case IsolatedOutcome::Kind::kReturned:
+      out << read.text;
+      return;
+    case IsolatedOutcome::Kind::kThrew:
+      throw IoError(refused + quoted(read.text) + ")");
     case IsolatedOutcome::Kind::kOutOfMemory:
       throw IoError(refused + "reading it needs more than " +
                     std::to_string(limits.memory_bytes >> 20) + " MiB: damaged sizes)");

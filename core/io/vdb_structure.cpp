@@ -8,6 +8,7 @@
 #include <openvdb/version.h>
 
 #include "core/io/io_error.h"
+#include "core/io/regular_file.h"
 
 namespace bubblesim {
 namespace {
@@ -61,10 +62,11 @@ class BoundedReader {
   void require(std::uint64_t count, const char* what) const {
     if (count > left())
       fail(std::string(what) + " at byte " + std::to_string(position_) + " needs " +
-           std::to_string(count) + " bytes, " + (end_ < size_ ? "its part" : "the file") +
-           " has " + std::to_string(left()) + " left: truncated or damaged");
+           std::to_string(count) + " bytes, " + (end_ < size_ ? "its part" : "the file") + " has " +
+           std::to_string(left()) + " left: truncated or damaged");
   }
   [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error(why); }
+  void read(char* to, std::uint64_t count, const char* what) { bytes(to, count, what); }
 
  private:
   void bytes(char* to, std::uint64_t count, const char* what) {
@@ -80,17 +82,27 @@ class BoundedReader {
   std::uint64_t position_ = 0;
 };
 
+// A string metadata value this long is not one bubblesim wrote.
+constexpr std::uint32_t kLongestKeptValue = 256;
+
 // A metadata map (the file's, or a grid's): a count, then per entry its name, type name and
-// sized value.
-void walkMetadata(BoundedReader& r) {
+// sized value. The string value named `wanted` (if any) goes to *found.
+void walkMetadata(BoundedReader& r, const char* wanted = nullptr, std::string* found = nullptr) {
   const std::uint32_t count = r.value<std::uint32_t>("the metadata count");
   // Every entry takes at least three 4-byte lengths.
   if (count > r.left() / 12)
     r.fail("a metadata count of " + std::to_string(count) + " does not fit in the file");
   for (std::uint32_t m = 0; m < count; ++m) {
-    r.string("a metadata name");
-    r.string("a metadata type name");
-    r.skip(r.value<std::uint32_t>("a metadata value's size"), "a metadata value");
+    const std::string name = r.string("a metadata name");
+    const std::string type = r.string("a metadata type name");
+    const std::uint32_t size = r.value<std::uint32_t>("a metadata value's size");
+    if (wanted != nullptr && name == wanted && type == "string" && size <= kLongestKeptValue) {
+      r.require(size, "a metadata value");
+      *found = std::string(size, '\0');
+      r.read(found->data(), size, "a metadata value");
+    } else {
+      r.skip(size, "a metadata value");
+    }
   }
 }
 
@@ -131,24 +143,55 @@ void walkGrids(BoundedReader& r, std::uint32_t version) {
   }
 }
 
-void walk(BoundedReader& r) {
+// The header up to the file's metadata; false for a format whose layout the walk does not know.
+bool walkHeader(BoundedReader& r, std::uint32_t& version, char& has_offsets) {
   if (r.size() == 0) r.fail("the file is empty");
   const auto magic = r.value<std::int64_t>("the header");
   if (magic != openvdb::OPENVDB_MAGIC) r.fail("no OpenVDB magic number at its start");
-  const auto version = r.value<std::uint32_t>("the header");
+  version = r.value<std::uint32_t>("the header");
   if (version > openvdb::OPENVDB_FILE_VERSION)
     r.fail("file format " + std::to_string(version) + " is newer than this build reads (" +
            std::to_string(openvdb::OPENVDB_FILE_VERSION) + ")");
-  if (version < kOldestWalkedVersion) return;  // laid out otherwise; OpenVDB checks the rest
-  r.value<std::uint32_t>("the header");  // library major
-  r.value<std::uint32_t>("the header");  // library minor
-  const auto has_offsets = r.value<char>("the header");
+  if (version < kOldestWalkedVersion) return false;  // laid out otherwise
+  r.value<std::uint32_t>("the header");              // library major
+  r.value<std::uint32_t>("the header");              // library minor
+  has_offsets = r.value<char>("the header");
   r.skip(kUuidChars, "the header's UUID");
+  return true;
+}
+
+void walk(BoundedReader& r) {
+  std::uint32_t version = 0;
+  char has_offsets = 0;
+  if (!walkHeader(r, version, has_offsets)) return;  // OpenVDB checks the rest
   walkMetadata(r);
   if (has_offsets) walkGrids(r, version);
 }
 
 }  // namespace
+
+bool startsWithVdbMagic(const std::string& path) {
+  const std::string start = regularFileStart(path, sizeof(std::int64_t));
+  std::int64_t magic = 0;
+  if (start.size() != sizeof magic) return false;
+  std::memcpy(&magic, start.data(), sizeof magic);
+  return magic == openvdb::OPENVDB_MAGIC;
+}
+
+std::string vdbSceneHash(const std::string& path) {
+  if (!startsWithVdbMagic(path)) return {};
+  BoundedReader reader(path);
+  std::string hash;
+  try {
+    std::uint32_t version = 0;
+    char has_offsets = 0;
+    if (reader.opened() && walkHeader(reader, version, has_offsets))
+      walkMetadata(reader, "scene_hash", &hash);
+  } catch (const std::runtime_error&) {
+    return {};
+  }
+  return hash;
+}
 
 void checkVdbStructure(const std::string& path) {
   BoundedReader reader(path);

@@ -10,6 +10,14 @@
 
 namespace bubblesim {
 
+// Whether `path` is a regular file that starts with OpenVDB's magic number (what `info` goes by,
+// not the file's extension).
+bool startsWithVdbMagic(const std::string& path);
+
+// The "scene_hash" file metadata bubblesim writes into its frames (core/io/frame_writer.cpp), read
+// with the same bounds; empty for a file that has none, is not a VDB file or is damaged.
+std::string vdbSceneHash(const std::string& path);
+
 // Throws IoError ("<path>: not a readable OpenVDB file (<why>)") on the first problem.
 void checkVdbStructure(const std::string& path);
 

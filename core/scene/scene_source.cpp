@@ -1,11 +1,11 @@
 #include "core/scene/scene_source.h"
 
-#include <sys/stat.h>
-#include <fstream>
+#include <cstdint>
 #include <set>
 #include <sstream>
 #include <vector>
 
+#include "core/io/regular_file.h"
 #include "core/scene/scene.h"
 #include "core/scene/scene_error.h"
 
@@ -13,6 +13,9 @@ namespace bubblesim {
 namespace {
 
 using json = nlohmann::json;
+
+// A scene of 2000 regions is a few hundred kilobytes; a file beyond this is not a scene.
+constexpr std::uint64_t kLargestSceneFile = 64ull << 20;
 
 std::string withoutExceptionPrefix(std::string what) {
   const auto close = what.find("] ");
@@ -60,15 +63,18 @@ void requireNesting(int depth, const std::string& where) {
 }
 
 // Parses with a callback that rejects duplicate keys (JSON allows them; nlohmann keeps the
-// last silently, which would hide a user's mistake) and too deep nesting.
-json parseText(const std::string& text, const std::string& source) {
+// last silently, which would hide a user's mistake) and too deep nesting, and reports a number
+// too large for a double at its own pointer. `where` turns a pointer inside the text into the
+// place an error names. A syntax error is left to the caller (json::parse_error).
+template <class Where>
+json parseTracking(const std::string& text, const Where& where) {
   ParsePath path;
   auto callback = [&](int depth, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
         path.elementStarts();
-        requireNesting(depth, source + ": " + path.pointer());
+        requireNesting(depth, where(path.pointer()));
         path.levels.push_back({event == json::parse_event_t::array_start, -1, "", {}});
         break;
       case json::parse_event_t::object_end:
@@ -79,7 +85,7 @@ json parseText(const std::string& text, const std::string& source) {
         ParsePath::Level& level = path.levels.back();
         level.key = parsed.get<std::string>();
         if (!level.keys.insert(level.key).second)
-          throw SceneError(source + ": " + path.pointer(),
+          throw SceneError(where(path.pointer()),
                            "duplicate key \"" + level.key + "\" (JSON would keep only the last)");
         break;
       }
@@ -91,25 +97,43 @@ json parseText(const std::string& text, const std::string& source) {
   };
   try {
     return json::parse(text, callback);
+  } catch (const json::out_of_range& e) {  // a number too large for a double
+    throw SceneError(where(path.pointerOfFailingValue()), withoutExceptionPrefix(e.what()));
+  }
+}
+
+json parseText(const std::string& text, const std::string& source) {
+  try {
+    return parseTracking(text, [&source](const std::string& pointer) {
+      return pointer.empty() ? source : source + ": " + pointer;
+    });
   } catch (const json::parse_error& e) {
     throw SceneError(source, withoutExceptionPrefix(e.what()));
-  } catch (const json::out_of_range& e) {  // a number too large for a double
-    throw SceneError(source + ": " + path.pointerOfFailingValue(), withoutExceptionPrefix(e.what()));
   }
 }
 
 }  // namespace
 
 json readSceneFile(const std::string& path) {
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": no such scene file");
-  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be opened for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read error");
-  return parseText(text.str(), path);
+  std::string text;
+  try {
+    text = readRegularFile(path, kLargestSceneFile);
+  } catch (const FileReadError& e) {
+    switch (e.kind) {
+      case FileKind::kMissing:
+        throw InputError(path + ": no such scene file");
+      case FileKind::kFolder:
+        throw InputError(path + ": is a folder, not a scene file");
+      case FileKind::kOther:
+        throw InputError(path + ": " + e.what() + ", not a scene file");
+      case FileKind::kRegular:
+        break;
+    }
+    if (e.reason == FileReadError::Reason::kTooLarge)
+      throw SceneError(path, e.what());  // too large to be a scene: exit 65, like bad JSON
+    throw InputError(path + ": " + e.what());
+  }
+  return parseText(text, path);
 }
 
 json defaultSceneDocument() {
@@ -122,15 +146,9 @@ json parseSceneText(const std::string& text, const std::string& source) {
 
 json parseOverrideValue(const std::string& text, const std::string& pointer) {
   try {
-    return json::parse(text, [&](int depth, json::parse_event_t event, json&) {
-      if (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start)
-        requireNesting(depth, pointer);
-      return true;
-    });
+    return parseTracking(text, [&pointer](const std::string& inside) { return pointer + inside; });
   } catch (const json::parse_error&) {
     return text;  // a bare word: a string
-  } catch (const json::out_of_range& e) {
-    throw SceneError(pointer, withoutExceptionPrefix(e.what()));
   }
 }
 
