@@ -20,6 +20,8 @@
 #include "apps/bubblesim/exit_codes.h"
 #include "core/io/checkpoint.h"
 #include "core/io/disk_space.h"
+#include "core/io/vdb_structure.h"
+#include "core/scene/scene_parser.h"
 
 namespace bubblesim {
 namespace {
@@ -55,7 +57,34 @@ std::string baseName(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-bool removeFile(const std::string& path) { return std::remove(path.c_str()) == 0; }
+bool removeFile(const std::string& path) {
+  return std::remove(path.c_str()) == 0;
+}
+
+bool endsWith(const std::string& text, const std::string& tail) {
+  return text.size() >= tail.size() &&
+         text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The VDB files directly in `folder` that bubblesim wrote for a scene other than `hash` (their
+// "scene_hash" metadata says so).
+std::vector<std::string> otherScenesFrames(const std::string& folder, const std::string& hash) {
+  std::vector<std::string> frames;
+  for (const std::string& name : entriesOf(folder)) {
+    if (!endsWith(name, ".vdb")) continue;
+    const std::string written_for = vdbSceneHash(folder + "/" + name);
+    if (!written_for.empty() && written_for != hash) frames.push_back(folder + "/" + name);
+  }
+  return frames;
+}
+
+// A temporary a run writes: ".<file>.tmp.<pid>" (core/io/atomic_file.cpp).
+bool isTemporaryName(const std::string& name) {
+  const std::size_t tmp = name.rfind(".tmp.");
+  if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp < 2) return false;
+  const std::string pid = name.substr(tmp + 5);
+  return !pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos;
+}
 
 }  // namespace
 
@@ -73,22 +102,43 @@ FolderOwner folderOwner(const std::string& folder, const Scene& scene) {
   if (!resolved.is_null()) {  // a run that ended before its first frame's report
     owner.present = true;
     owner.name = resolved.is_object() ? resolved.value("name", "") : "";
+    owner.hash = sceneHashOf(resolved);
     owner.same_scene = resolved == scene.resolved;
+    return owner;
+  }
+  // Neither file tells (deleted or damaged): the frames and checkpoints say whose they are.
+  std::string other;
+  for (const auto& checkpoint : listCheckpoints(folder)) {
+    const std::string written_for = checkpointSceneHash(checkpoint.second);
+    if (!written_for.empty() && written_for != scene.hash) other = written_for;
+  }
+  if (const auto frames = otherScenesFrames(folder, scene.hash); !frames.empty())
+    other = vdbSceneHash(frames.front());
+  if (!other.empty()) {
+    owner.present = true;
+    owner.same_scene = false;
+    owner.hash = other;
   }
   return owner;
 }
 
 void requireOwnFolder(const std::string& folder, const FolderOwner& owner, bool force) {
   if (!owner.present || owner.same_scene || force) return;
-  const std::string which =
-      "scene \"" + owner.name + "\"" + (owner.hash.empty() ? "" : " (hash " + owner.hash + ")");
+  const std::string which = owner.name.empty()
+                                ? "scene (hash " + owner.hash +
+                                      ", from its frames or checkpoints: report.json and "
+                                      "scene.resolved.json are missing or damaged)"
+                                : "scene \"" + owner.name + "\"" +
+                                      (owner.hash.empty() ? "" : " (hash " + owner.hash + ")");
   throw CommandError{exit_code::kCannotCreate,
                      folder + ": holds the run of another " + which +
                          "; choose another --out, or add --force to remove that run's frames, "
                          "report and checkpoints first"};
 }
 
-std::string FolderLock::pathIn(const std::string& folder) { return folder + "/.bubblesim.lock"; }
+std::string FolderLock::pathIn(const std::string& folder) {
+  return folder + "/.bubblesim.lock";
+}
 
 FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
   const std::string host = hostName();
@@ -116,8 +166,8 @@ FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
     const nlohmann::json held = readJson(path_);
     const long pid = held.is_object() ? held.value("pid", 0L) : 0L;
     const std::string holder = held.is_object() ? held.value("host", "") : "";
-    const bool gone = holder == host && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 &&
-                      errno == ESRCH;
+    const bool gone =
+        holder == host && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
     if (gone && attempt == 0) {
       std::cerr << "bubblesim: warning: " << path_ << ": removing the stale lock of pid " << pid
                 << " (no such process on " << host << ")\n";
@@ -126,16 +176,26 @@ FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
     }
     std::ostringstream why;
     why << path_ << ": the folder is in use by another run";
-    if (pid > 0) why << " (pid " << pid << " on " << (holder.empty() ? "?" : holder) << ")";
-    why << "; wait for it to end, or remove the lock file if that run is gone";
+    if (pid > 0) {
+      why << " (pid " << pid << " on " << (holder.empty() ? "?" : holder) << ")";
+      why << "; wait for it to end, or remove the lock file if that run is gone";
+    } else {
+      why << " (its lock file names no run: empty or damaged, perhaps by a run killed as it "
+             "started); remove the lock file if no run is using the folder";
+    }
     throw CommandError{exit_code::kCannotCreate, why.str()};
   }
 }
 
-FolderLock::~FolderLock() { removeFile(path_); }
+FolderLock::~FolderLock() {
+  removeFile(path_);
+}
 
-int clearOtherScene(const std::string& folder) {
+int clearOtherScene(const std::string& folder, const std::string& hash) {
   int removed = 0;
+  // Those its own metadata marks as another scene's, also where the report cannot list them.
+  for (const std::string& frame : otherScenesFrames(folder, hash))
+    removed += removeFile(frame) ? 1 : 0;
   const nlohmann::json report = readJson(folder + "/report.json");
   if (report.is_object() && report.contains("frames") && report["frames"].is_array())
     for (const nlohmann::json& row : report["frames"])
@@ -154,8 +214,7 @@ int removeStaleTemporaries(const std::string& folder) {
   int removed = 0;
   for (const std::string& where : {folder, checkpointFolder(folder)})
     for (const std::string& name : entriesOf(where))
-      if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
-        removed += removeFile(where + "/" + name) ? 1 : 0;
+      if (isTemporaryName(name)) removed += removeFile(where + "/" + name) ? 1 : 0;
   return removed;
 }
 

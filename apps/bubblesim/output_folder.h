@@ -11,13 +11,14 @@ namespace bubblesim {
 // What the folder already holds from an earlier run: the scene hash and name of its report (or,
 // without a report, of its resolved scene), and whether that scene is this one.
 struct FolderOwner {
-  bool present = false;  // a report.json or scene.resolved.json is there
+  bool present = false;  // a report.json, scene.resolved.json, or another scene's frames
   bool same_scene = true;
   std::string hash, name;
 };
 
-// Reads `folder`'s report.json (else its scene.resolved.json) and compares it with `scene`.
-// Writes nothing; a missing folder has no owner.
+// Reads `folder`'s report.json (else its scene.resolved.json; else the scene hash in its frames'
+// metadata and its checkpoints' headers) and compares it with `scene`. Writes nothing; a
+// missing folder has no owner.
 FolderOwner folderOwner(const std::string& folder, const Scene& scene);
 
 // Refuses (exit 73) a folder that holds another scene's run unless `force`.
@@ -40,9 +41,9 @@ class FolderLock {
 };
 
 // With the lock held, for --force over another scene's run: removes its frames and particle
-// files (those its report names), its report, resolved scene and checkpoints. Returns the files
-// removed.
-int clearOtherScene(const std::string& folder);
+// files (those its report names, and every VDB file whose scene_hash metadata is not `hash`, this
+// scene's), its report, resolved scene and checkpoints. Returns the files removed.
+int clearOtherScene(const std::string& folder, const std::string& hash);
 
 // With the lock held: removes the temporary files that killed runs left behind
 // (.<name>.tmp.<pid>, here and in checkpoints/). Returns the files removed.

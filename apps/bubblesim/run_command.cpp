@@ -207,7 +207,7 @@ std::unique_ptr<FolderLock> claimOutputFolder(const std::string& folder, const S
   ensureWritableFolder(folder);
   auto lock = std::make_unique<FolderLock>(folder);
   if (clear)
-    warn(folder + ": --force: removed " + std::to_string(clearOtherScene(folder)) +
+    warn(folder + ": --force: removed " + std::to_string(clearOtherScene(folder, scene.hash)) +
          " files of another scene's run");
   if (const int stale = removeStaleTemporaries(folder); stale > 0)
     warn(folder + ": removed " + std::to_string(stale) + " temporary files of an interrupted run");

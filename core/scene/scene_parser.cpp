@@ -31,13 +31,20 @@ std::vector<double> zeros(int d) {
   return std::vector<double>(static_cast<std::size_t>(d), 0.0);
 }
 
-// Names become OpenVDB grid names and file names: keep them portable.
+// Names become OpenVDB grid names and file names: keep them portable, and short enough that
+// "<name>_particles.0001.vdb.tmp.<pid>" stays within a file system's 255-byte file names.
+constexpr std::size_t kLongestName = 100;
+
 void requirePortableName(const std::string& value, const std::string& pointer) {
   if (value.empty()) throw SceneError(pointer, "must not be empty");
+  if (value.size() > kLongestName)
+    throw SceneError(pointer, "is " + std::to_string(value.size()) + " characters long, at most " +
+                                  std::to_string(kLongestName) +
+                                  " (it becomes part of file names)");
   // A scene's name is a folder (out/<name>) and a prefix of file names: "." and ".." name folders.
   if (value.find_first_not_of('.') == std::string::npos)
     throw SceneError(pointer,
-                     "\"" + value + "\" names a folder, not a scene; use a letter or digit");
+                     "\"" + value + "\" names a folder, not a file name; use a letter or digit");
   for (char c : value) {
     if (!isPortableChar(c))
       throw SceneError(pointer, "\"" + value + "\" may use only letters, digits, '_', '-' and '.'");
@@ -499,11 +506,15 @@ Scene parseScene(json document, const std::string& name) {
   if (document.contains("$schema")) document.erase("$schema");
 
   scene.resolved = std::move(document);
+  scene.hash = sceneHashOf(scene.resolved);
+  return scene;
+}
+
+std::string sceneHashOf(const nlohmann::json& resolved) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx",
-                static_cast<unsigned long long>(fnv1a(scene.resolved.dump())));
-  scene.hash = hex;
-  return scene;
+                static_cast<unsigned long long>(fnv1a(resolved.dump())));
+  return hex;
 }
 
 }  // namespace bubblesim

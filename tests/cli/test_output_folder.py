@@ -74,6 +74,50 @@ class OutputFolder(CliTestCase):
         # The same scene again is no other scene: it runs without --force.
         self.run_ok(second, "--out", out)
 
+    def test_another_scenes_frames_are_found_without_its_report(self):
+        # The frames and checkpoints name their scene themselves: with report.json damaged, or
+        # with it and scene.resolved.json gone, another scene's run is still refused and --force
+        # still removes all of it (the 8370243 binary kept frames 3-4 beside the new 1-2, and
+        # with both files gone ran into the folder with exit 0).
+        first = self.scene("first", **{"time/frames": 4})
+        second = self.scene("second", **{"time/frames": 2})
+        for damage in ("garbage report", "no report, no resolved scene"):
+            with self.subTest(damage=damage):
+                out = os.path.join(self.tmp, damage.replace(" ", "_").replace(",", ""))
+                self.run_ok(first, "--out", out, "--checkpoint-every", "2")
+                with open(os.path.join(out, "report.json")) as f:
+                    first_hash = json.load(f)["scene"]["hash"]
+                if damage == "garbage report":
+                    with open(os.path.join(out, "report.json"), "wb") as f:
+                        f.write(os.urandom(5000))
+                else:
+                    os.remove(os.path.join(out, "report.json"))
+                    os.remove(os.path.join(out, "scene.resolved.json"))
+                before = snapshot(out)
+                proc = bubblesim("run", second, "--out", out)
+                self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
+                self.assertIn(first_hash, self.error_line(proc))
+                self.assertEqual(snapshot(out), before, "a refused run changed the folder")
+                self.run_ok(second, "--out", out, "--force")
+                self.assertEqual(sorted(os.listdir(out)),
+                                 ["report.json", "scene.resolved.json",
+                                  "second.0001.vdb", "second.0002.vdb"])
+
+    def test_only_a_runs_own_temporaries_are_removed(self):
+        # .<file>.tmp.<pid> is what a run writes; a user's file that merely contains ".tmp."
+        # stays.
+        scene = self.scene("tm")
+        out = os.path.join(self.tmp, "out")
+        os.makedirs(out)
+        kept = [".photos.tmp.bak", ".notes.tmp.txt", ".tm.0001.vdb.tmp.notapid"]
+        for name in kept + [".tm.0001.vdb.tmp.4194303"]:
+            with open(os.path.join(out, name), "w") as f:
+                f.write("x")
+        self.run_ok(scene, "--out", out)
+        self.assertFalse(os.path.exists(os.path.join(out, ".tm.0001.vdb.tmp.4194303")))
+        for name in kept:
+            self.assertTrue(os.path.exists(os.path.join(out, name)), name)
+
     def test_a_second_run_on_a_folder_in_use_is_refused(self):
         slow = self.scene("slow", **{"domain/resolution": 96, "time/frames": 3})
         out = os.path.join(self.tmp, "out")
