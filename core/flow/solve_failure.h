@@ -19,9 +19,12 @@ inline std::string solveFailure(int iterations, int max_iterations, double resid
     return why.str();
   }
   why << iterations << " of at most " << max_iterations << " iterations, relative residual "
-      << residual << " > /method/pressure/tolerance " << tolerance
-      << "; raise /method/pressure/max_iterations if the iterations ran out, else loosen "
-         "/method/pressure/tolerance";
+      << residual << " > /method/pressure/tolerance " << tolerance;
+  if (iterations < max_iterations)  // stopped before its iterations ran out: a breakdown
+    why << ": the solver broke down (the system lost its positive definiteness: the state holds "
+           "extreme or damaged values), more iterations would not help";
+  else
+    why << "; raise /method/pressure/max_iterations, or loosen /method/pressure/tolerance";
   return why.str();
 }
 

@@ -139,16 +139,18 @@ inline constexpr Parameter kResolutionPerAxis =
 inline constexpr Parameter kFps =
     declare("/time/fps", T::kNumber, "frames per second of simulated time")
         .defaultsTo(24.0)
-        .physical(0, 1e9, /*open_below=*/true);
+        .physical(1e-6, 1e9);
 inline constexpr Parameter kFrames =
     declareInteger("/time/frames", "frames to simulate").defaultsTo(48).atLeast(1);
 // CFL <= 2 keeps particle motion per substep below r_N/2 (docs/method.md §2).
 inline constexpr Parameter kCfl =
     declare("/time/cfl", T::kNumber, "advective CFL number")
         .defaultsTo(1.0)
-        .above(0)
+        .atLeast(0.01)
         .atMost(2)
-        .withNote(": particle motion per substep must stay below r_N/2 = 2 cells");
+        .asInterval(
+            " (particle motion per substep must stay below r_N/2 = 2 cells; below 0.01 a frame "
+            "would be nearly all substeps)");
 inline constexpr Parameter kMaxSubsteps =
     declareInteger("/time/max_substeps", "most substeps in one frame").defaultsTo(64).atLeast(1);
 
@@ -307,9 +309,9 @@ inline constexpr Parameter kEventEvery =
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
         .defaultsTo(1e-6)
-        .above(0)
+        .atLeast(1e-14)
         .below(1)
-        .asInterval(" (relative residual)");
+        .asInterval(" (relative residual; below 1e-14 double precision cannot reach it)");
 inline constexpr Parameter kPressureMaxIterations =
     declareInteger("/method/pressure/max_iterations", "most solver iterations")
         .defaultsTo(500)

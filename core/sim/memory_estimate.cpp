@@ -73,15 +73,20 @@ std::size_t availableHostBytes() {
   return 0;
 }
 
+// Three significant digits past the largest unit too (1.83e+05 EiB, not 18 digits).
 std::string formatBytes(double bytes) {
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
   int u = 0;
-  while (bytes >= 1024.0 && u < 4) {
+  while (bytes >= 1024.0 && u < 6) {
     bytes /= 1024.0;
     ++u;
   }
-  char text[32];
-  std::snprintf(text, sizeof text, u == 0 ? "%.0f %s" : "%.2f %s", bytes, units[u]);
+  char text[48];
+  std::snprintf(text, sizeof text,
+                u == 0         ? "%.0f %s"
+                : bytes < 1000 ? "%.2f %s"
+                               : "%.3g %s",
+                bytes, units[u]);
   return text;
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/regions/region_table.h"
+#include "core/scene/parameters.h"
 #include "core/scene/scene.h"
 #include "core/scene/scene_error.h"
 
@@ -43,12 +44,22 @@ void requireFeasibleSubsteps(const Scene& scene) {
   const double frame_dt = 1.0 / scene.time.fps;
   const double needed = std::ceil(frame_dt / capillary.dt * (1 - 1e-9));
   if (needed <= scene.time.max_substeps) return;
+  // Suggest only values the scene format accepts: past them the grid is too fine for the
+  // surface tension at any frame rate.
+  const double substeps_limit = param::kMaxSubsteps.maximum.value;
+  const double fps_needed = frame_dt / capillary.dt * scene.time.fps / scene.time.max_substeps;
   std::ostringstream msg;
   msg << "the capillary limit (dt = " << capillary.dt << " s at surface_tension "
       << scene.surface_tension << ", dx " << scene.domain.dx << ") needs " << needed
-      << " substeps per frame of 1/fps = " << frame_dt << " s; raise /time/max_substeps to "
-      << needed << ", or raise /time/fps to "
-      << frame_dt / capillary.dt * scene.time.fps / scene.time.max_substeps << " or more";
+      << " substeps per frame of 1/fps = " << frame_dt << " s; ";
+  if (needed <= substeps_limit) msg << "raise /time/max_substeps to " << needed;
+  if (fps_needed <= param::kFps.maximum.value)
+    msg << (needed <= substeps_limit ? ", or " : "") << "raise /time/fps to " << fps_needed
+        << " or more";
+  if (needed > substeps_limit && fps_needed > param::kFps.maximum.value)
+    msg << "no /time/max_substeps (at most " << substeps_limit << ") or /time/fps (at most "
+        << param::kFps.maximum.value
+        << ") can hold it: coarsen /domain/resolution or lower /surface_tension";
   throw SceneError("/time/max_substeps", msg.str());
 }
 

@@ -230,7 +230,7 @@ class BadScenes(CliTestCase):
     def test_out_of_range(self):
         self.assert_scene_fails(tiny(**{"phases/air/density": -1.2}), "/phases/air/density",
                                 "must be within [1e-06, 1e+08]")
-        self.assert_scene_fails(tiny(**{"time/cfl": 5}), "/time/cfl", "<= 2")
+        self.assert_scene_fails(tiny(**{"time/cfl": 5}), "/time/cfl", "within [0.01, 2]")
         self.assert_scene_fails(tiny(**{"time/frames": 0}), "/time/frames", ">= 1")
         self.assert_scene_fails(tiny(dimension=4), "/dimension", "2 or 3")
         self.assert_scene_fails(tiny(**{"domain/resolution": 0}), "/domain/resolution", ">= 1")

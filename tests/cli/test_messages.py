@@ -28,6 +28,53 @@ class Messages(CliTestCase):
                 self.assert_scene_fails(tiny(**{path: value}), pointer, "must be within",
                                         "physical range")
 
+    def test_values_that_cannot_run_are_rejected_by_validate(self):
+        # Each of these passed validate and failed the run with exit 70 (8370243).
+        cases = [("time/fps", 1e-300, "/time/fps", "1e-06"),
+                 ("time/cfl", 1e-300, "/time/cfl", "0.01"),
+                 ("method/pressure", {"tolerance": 1e-300}, "/method/pressure/tolerance", "1e-14")]
+        for path, value, pointer, bound in cases:
+            with self.subTest(pointer=pointer):
+                self.assert_scene_fails(tiny(**{path: value}), pointer, "must be within", bound)
+
+    def test_a_name_too_long_for_a_file_name_is_refused(self):
+        self.assert_scene_fails(tiny(name="n" * 101), "/name", "101 characters long, at most 100")
+
+    def test_an_overflow_in_a_set_value_is_pointed_at(self):
+        scene = self.write("s.json", tiny())
+        proc = test_cli.bubblesim("validate", scene, "--set", "/gravity=[0,1e999]")
+        self.assertEqual(proc.returncode, test_cli.BAD_SCENE, proc.stderr)
+        self.assert_where(proc, "/gravity/1", "number overflow")
+
+    def test_sizes_and_advice_in_messages_are_readable(self):
+        # 1e9 cells a side: the memory estimate in three significant digits, not 18.
+        scene = self.write("big.json", tiny(**{"domain/resolution": [1000000000, 1000000000]}))
+        proc = test_cli.bubblesim("validate", scene)
+        self.assertEqual(proc.returncode, test_cli.BAD_SCENE, proc.stderr)
+        line = self.error_line(proc)
+        self.assertRegex(line, r"about [0-9.e+]{1,9} EiB", line)
+        # A grid too fine for its surface tension at any frame rate: no advice past the format's
+        # limits (max_substeps 2e9, fps 1e9), but what can help.
+        fine = tiny(**{"domain/size": [1e-9, 1e-9], "domain/resolution": 16,
+                       "regions/0/shape/center": [5e-10, 5e-10],
+                       "regions/0/shape/radius": 2e-10, "surface_tension": 0.07})
+        proc = test_cli.bubblesim("validate", self.write("fine.json", fine))
+        self.assertEqual(proc.returncode, test_cli.BAD_SCENE, proc.stderr)
+        line = self.error_line(proc)
+        self.assertIn("coarsen /domain/resolution", line)
+        self.assertNotIn("raise /time/max_substeps to", line)
+
+    def test_control_bytes_in_a_message_are_escaped(self):
+        # A terminal escape in a key (JSON's \u001b): the unknown-key message shows it as \x1b.
+        text = test_cli.json.dumps(tiny())
+        path = self.write("esc.json", text.replace('"name": "tiny"',
+                                                   '"na\\u001b[31mme": 1, "name": "tiny"'))
+        proc = test_cli.bubblesim("validate", path)
+        self.assertEqual(proc.returncode, test_cli.BAD_SCENE, proc.stderr)
+        line = self.error_line(proc)
+        self.assertNotIn("\x1b", line)
+        self.assertIn("\\x1b[31m", line)
+
     def test_a_number_too_large_for_a_double_is_pointed_at(self):
         base = tiny()
         text = test_cli.json.dumps(base)
