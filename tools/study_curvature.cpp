@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "tools/curvature_circle.h"
+#include "tools/study_arguments.h"
 
 namespace {
 
@@ -52,33 +53,31 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; i += 2) {
-    const std::string arg = argv[i];
-    if (i + 1 >= argc) usage("missing value after " + arg);
-    const std::string value = argv[i + 1];
-    if (arg == "--scene") {
-      o.scene = value;
-    } else if (arg == "--ratios") {
-      o.ratios.clear();
-      std::stringstream s(value);
-      for (std::string item; std::getline(s, item, ',');) o.ratios.push_back(std::stod(item));
-    } else if (arg == "--offsets") {
-      o.offsets = std::max(1, std::stoi(value));
-    } else if (arg == "--seed") {
-      o.seed = std::stol(value);
-    } else if (arg == "--dimension") {
-      o.dimension = std::stoi(value);
-      if (o.dimension != 2 && o.dimension != 3) usage("--dimension is 2 or 3");
-    } else if (arg == "--cycles") {
-      o.cycles = std::max(0, std::stoi(value));
-    } else if (arg == "--grid-seeded") {
-      o.grid_seeded = value == "1";
-    } else if (arg == "--out") {
-      o.out = value;
-    } else {
-      usage("unknown option " + arg);
-    }
-  }
+  study::forEachOption(
+      argc, argv,
+      [&o](const std::string& arg, const std::string& value) {
+        if (arg == "--scene") {
+          o.scene = value;
+        } else if (arg == "--ratios") {
+          o.ratios = study::numberList(value);
+        } else if (arg == "--offsets") {
+          o.offsets = std::max(1, std::stoi(value));
+        } else if (arg == "--seed") {
+          o.seed = std::stol(value);
+        } else if (arg == "--dimension") {
+          o.dimension = std::stoi(value);
+          if (o.dimension != 2 && o.dimension != 3) usage("--dimension is 2 or 3");
+        } else if (arg == "--cycles") {
+          o.cycles = std::max(0, std::stoi(value));
+        } else if (arg == "--grid-seeded") {
+          o.grid_seeded = value == "1";
+        } else if (arg == "--out") {
+          o.out = value;
+        } else {
+          usage("unknown option " + arg);
+        }
+      },
+      usage);
   return o;
 }
 

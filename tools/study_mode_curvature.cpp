@@ -31,6 +31,7 @@
 #include "core/flow/mac_interpolation.h"
 #include "core/flow/views_of.h"
 #include "tools/curvature_circle.h"
+#include "tools/study_arguments.h"
 
 namespace {
 
@@ -54,28 +55,27 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; i += 2) {
-    const std::string arg = argv[i];
-    if (i + 1 >= argc) usage("missing value after " + arg);
-    const std::string value = argv[i + 1];
-    if (arg == "--scene") {
-      o.scene = value;
-    } else if (arg == "--diameters") {
-      o.diameters.clear();
-      std::stringstream s(value);
-      for (std::string item; std::getline(s, item, ',');) o.diameters.push_back(std::stoi(item));
-    } else if (arg == "--cycles") {
-      o.cycles = std::max(0, std::stoi(value));
-    } else if (arg == "--frames") {
-      o.frames = std::max(0, std::stoi(value));
-    } else if (arg == "--set") {
-      const std::size_t eq = value.find('=');
-      if (eq == std::string::npos) usage("--set needs POINTER=VALUE");
-      o.sets.emplace_back(value.substr(0, eq), value.substr(eq + 1));
-    } else {
-      usage("unknown option " + arg);
-    }
-  }
+  study::forEachOption(
+      argc, argv,
+      [&o](const std::string& arg, const std::string& value) {
+        if (arg == "--scene") {
+          o.scene = value;
+        } else if (arg == "--diameters") {
+          o.diameters.clear();
+          for (double d : study::numberList(value)) o.diameters.push_back(static_cast<int>(d));
+        } else if (arg == "--cycles") {
+          o.cycles = std::max(0, std::stoi(value));
+        } else if (arg == "--frames") {
+          o.frames = std::max(0, std::stoi(value));
+        } else if (arg == "--set") {
+          const std::size_t eq = value.find('=');
+          if (eq == std::string::npos) usage("--set needs POINTER=VALUE");
+          o.sets.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+        } else {
+          usage("unknown option " + arg);
+        }
+      },
+      usage);
   return o;
 }
 
