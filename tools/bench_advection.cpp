@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/flow/flow_views.h"
+#include "core/grid/math_constants.h"
 #include "cpu/flow/advection.h"
 #include "cuda/advection.h"
 #include "cuda/device_query.h"
@@ -34,8 +35,8 @@ namespace {
 
 using bubblesim::AdvectionScheme;
 using bubblesim::GridShape;
+using bubblesim::kPi;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kPeakGBps = 3350.0;  // H100 SXM HBM3
 constexpr int kCpuSize = 128;
 

@@ -20,21 +20,12 @@
 #include "apps/bubblesim/exit_codes.h"
 #include "core/io/checkpoint.h"
 #include "core/io/disk_space.h"
+#include "core/io/regular_file.h"
 #include "core/io/vdb_structure.h"
 #include "core/scene/scene_parser.h"
 
 namespace bubblesim {
 namespace {
-
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
 
 std::string hostName() {
   char name[256] = {};
@@ -86,38 +77,54 @@ bool isTemporaryName(const std::string& name) {
   return !pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos;
 }
 
+// The first scene hash other than `hash` that the folder's frames or checkpoints carry.
+std::string otherScenesHash(const std::string& folder, const std::string& hash) {
+  for (const auto& checkpoint : listCheckpoints(folder)) {
+    const std::string written_for = checkpointSceneHash(checkpoint.second);
+    if (!written_for.empty() && written_for != hash) return written_for;
+  }
+  const auto frames = otherScenesFrames(folder, hash);
+  return frames.empty() ? std::string() : vdbSceneHash(frames.front());
+}
+
+// A report.json bubblesim could have written can be large (a row per frame), not this large.
+constexpr std::uint64_t kLargestFolderJson = 256ull << 20;
+
 }  // namespace
+
+nlohmann::json readFolderJson(const std::string& path) {
+  try {
+    return nlohmann::json::parse(readRegularFile(path, kLargestFolderJson));
+  } catch (const std::exception&) {  // missing, a FIFO or a folder, too large, not JSON
+    return nullptr;
+  }
+}
 
 FolderOwner folderOwner(const std::string& folder, const Scene& scene) {
   FolderOwner owner;
-  const nlohmann::json report = readJson(folder + "/report.json");
+  const nlohmann::json report = readFolderJson(folder + "/report.json");
+  const nlohmann::json resolved = readFolderJson(folder + "/scene.resolved.json");
   if (report.is_object() && report.contains("scene") && report["scene"].is_object()) {
     owner.present = true;
     owner.hash = report["scene"].value("hash", "");
     owner.name = report["scene"].value("name", "");
     owner.same_scene = owner.hash == scene.hash;
-    return owner;
-  }
-  const nlohmann::json resolved = readJson(folder + "/scene.resolved.json");
-  if (!resolved.is_null()) {  // a run that ended before its first frame's report
-    owner.present = true;
-    owner.name = resolved.is_object() ? resolved.value("name", "") : "";
+  } else if (resolved.is_object() && resolved.contains("name")) {
+    owner.present = true;  // a run that ended before its first frame's report
+    owner.name = resolved["name"].is_string() ? resolved["name"].get<std::string>() : "";
     owner.hash = sceneHashOf(resolved);
     owner.same_scene = resolved == scene.resolved;
-    return owner;
   }
-  // Neither file tells (deleted or damaged): the frames and checkpoints say whose they are.
-  std::string other;
-  for (const auto& checkpoint : listCheckpoints(folder)) {
-    const std::string written_for = checkpointSceneHash(checkpoint.second);
-    if (!written_for.empty() && written_for != scene.hash) other = written_for;
-  }
-  if (const auto frames = otherScenesFrames(folder, scene.hash); !frames.empty())
-    other = vdbSceneHash(frames.front());
-  if (!other.empty()) {
-    owner.present = true;
-    owner.same_scene = false;
-    owner.hash = other;
+  if (!owner.present || owner.same_scene) {
+    // The frames and checkpoints say whose they are themselves: neither file may be trusted
+    // (deleted, damaged, or another scene's file copied in).
+    const std::string other = otherScenesHash(folder, scene.hash);
+    if (!other.empty()) {
+      owner.present = true;
+      owner.same_scene = false;
+      owner.hash = other;
+      owner.name.clear();
+    }
   }
   return owner;
 }
@@ -163,7 +170,7 @@ FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
     if (errno != EEXIST)
       throw CommandError{exit_code::kCannotCreate,
                          path_ + ": cannot create the lock file: " + std::strerror(errno)};
-    const nlohmann::json held = readJson(path_);
+    const nlohmann::json held = readFolderJson(path_);
     const long pid = held.is_object() ? held.value("pid", 0L) : 0L;
     const std::string holder = held.is_object() ? held.value("host", "") : "";
     const bool gone =
@@ -196,7 +203,7 @@ int clearOtherScene(const std::string& folder, const std::string& hash) {
   // Those its own metadata marks as another scene's, also where the report cannot list them.
   for (const std::string& frame : otherScenesFrames(folder, hash))
     removed += removeFile(frame) ? 1 : 0;
-  const nlohmann::json report = readJson(folder + "/report.json");
+  const nlohmann::json report = readFolderJson(folder + "/report.json");
   if (report.is_object() && report.contains("frames") && report["frames"].is_array())
     for (const nlohmann::json& row : report["frames"])
       for (const char* key : {"file", "particles_file", "region_ids_file"})

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "core/scene/scene.h"
 
 namespace bubblesim {
@@ -15,6 +17,10 @@ struct FolderOwner {
   bool same_scene = true;
   std::string hash, name;
 };
+
+// A JSON file of the output folder (report.json, scene.resolved.json, the lock), or null when it
+// is missing, no regular file (a FIFO would block the read), too large or not JSON.
+nlohmann::json readFolderJson(const std::string& path);
 
 // Reads `folder`'s report.json (else its scene.resolved.json; else the scene hash in its frames'
 // metadata and its checkpoints' headers) and compares it with `scene`. Writes nothing; a

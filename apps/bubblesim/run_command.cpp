@@ -25,6 +25,7 @@
 #include "core/io/io_error.h"
 #include "core/io/machine_info.h"
 #include "core/io/process_memory.h"
+#include "core/io/regular_file.h"
 #include "core/io/run_report.h"
 #include "core/regions/region_statistics.h"
 #include "core/scene/number_text.h"
@@ -162,15 +163,9 @@ ResumePoint resumeRun(Simulation<D>& sim, const Scene& scene, const RunOptions& 
       throw CommandError{exit_code::kBadScene, path + ": does not fit this scene (" + e.what() +
                                                    "); start afresh without --resume"};
     }
-    nlohmann::json previous;
-    std::ifstream in(folder + "/report.json");
-    if (in) {
-      try {
-        previous = nlohmann::json::parse(in);
-      } catch (const std::exception&) {
-        warn(folder + "/report.json cannot be parsed; its frame rows are lost");
-      }
-    }
+    const nlohmann::json previous = readFolderJson(folder + "/report.json");
+    if (previous.is_null() && fileKind(folder + "/report.json") != FileKind::kMissing)
+      warn(folder + "/report.json cannot be read as JSON; its frame rows are lost");
     const int kept = previous.is_object() && previous.contains("frames")
                          ? report.restoreFrames(previous.at("frames"), frame)
                          : report.restoreFrames(nlohmann::json::array(), frame);

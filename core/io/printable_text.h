@@ -1,6 +1,7 @@
 // \brief Text that came from a file or a user, made safe to print on one terminal line: control
-// characters (an ANSI escape, a newline, a NUL) and bytes that are not UTF-8 are written as \xNN,
-// valid UTF-8 (a path in any language) is kept. `info` prints metadata through it, and every
+// characters (an ANSI escape, a newline, a NUL, and the C1 controls U+0080 to U+009F, whose
+// U+009B some terminals take for an escape) and bytes that are not UTF-8 are written as \xNN;
+// other UTF-8 (a path in any language) is kept. `info` prints metadata through it, and every
 // error and warning line goes through it (apps/bubblesim/message_text.h).
 #pragma once
 
@@ -9,7 +10,8 @@
 
 namespace bubblesim {
 
-// The length of the UTF-8 sequence at text[i] (2 to 4 bytes), or 0 if none starts there.
+// The length of the printable UTF-8 sequence at text[i] (2 to 4 bytes), or 0 if none starts
+// there.
 inline std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
   const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
   const unsigned char lead = byte(i);
@@ -20,6 +22,7 @@ inline std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
   if (length == 0 || lead > 0xF4 || i + length > text.size()) return 0;
   for (std::size_t k = 1; k < length; ++k)
     if ((byte(i + k) & 0xC0) != 0x80) return 0;
+  if (lead == 0xC2 && byte(i + 1) < 0xA0) return 0;  // a C1 control: escaped byte by byte
   return length;
 }
 

@@ -1,4 +1,5 @@
 #include "core/regions/mode_shape_distance.h"
+#include "core/grid/math_constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +7,6 @@
 
 namespace bubblesim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // y in the plane of the curve: u along the axis, v across it (in 3D the meridian half-plane
 // through y, v ≥ 0: the closest point of a surface of revolution lies in that plane).

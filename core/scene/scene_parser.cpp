@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/grid/math_constants.h"
 #include "core/scene/json_object.h"
 #include "core/scene/number_text.h"
 #include "core/scene/parameters.h"
@@ -38,7 +39,7 @@ constexpr std::size_t kLongestName = 100;
 void requirePortableName(const std::string& value, const std::string& pointer) {
   if (value.empty()) throw SceneError(pointer, "must not be empty");
   if (value.size() > kLongestName)
-    throw SceneError(pointer, "is " + std::to_string(value.size()) + " characters long, at most " +
+    throw SceneError(pointer, "is " + std::to_string(value.size()) + " bytes long, at most " +
                                   std::to_string(kLongestName) +
                                   " (it becomes part of file names)");
   // A scene's name is a folder (out/<name>) and a prefix of file names: "." and ".." name folders.
@@ -152,7 +153,6 @@ class Parser {
   // {"degrees", "axis"}: the ellipsoid's axes turned by `degrees` (counter-clockwise) about
   // `axis` (3D; default z, the only axis in 2D), by Rodrigues' formula.
   std::array<Point, 3> rotatedAxes(JsonObject o) const {
-    constexpr double kPi = 3.14159265358979323846;
     const double angle = o.number("degrees") * kPi / 180.0;
     Point k{0.0, 0.0, 1.0};
     if (d_ == 3 && o.has("axis")) k = unitVector(o, "axis");

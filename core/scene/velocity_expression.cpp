@@ -5,12 +5,12 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/grid/math_constants.h"
 #include "core/scene/scene_error.h"
 
 namespace bubblesim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kE = 2.71828182845904523536;
 
 const char* const kVariablesHint[4] = {"", "", "variables x, y, t", "variables x, y, z, t"};

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/grid/math_constants.h"
 #include "core/regions/region_table.h"
 #include "core/scene/parameters.h"
 #include "core/scene/scene.h"
@@ -22,13 +23,12 @@ TimeStepLimit advectiveLimit(double cfl, double dx, double max_speed) {
 TimeStepLimit capillaryLimit(const RegionTable& table, double surface_tension, double dx) {
   TimeStepLimit limit;
   if (!(surface_tension > 0)) return limit;
-  const double pi = 3.14159265358979323846;
   for (int i = 0; i < table.size(); ++i)
     for (int j = i + 1; j < table.size(); ++j) {
       const bool film = table[i].kind == PhaseKind::kGas && table[j].kind == PhaseKind::kGas;
       const double k = film ? 2.0 : 1.0;
       const double dt = std::sqrt((table[i].density + table[j].density) * dx * dx * dx /
-                                  (4.0 * pi * k * surface_tension));
+                                  (4.0 * kPi * k * surface_tension));
       if (dt < limit.dt) {
         limit.dt = dt;
         limit.name = "capillary";

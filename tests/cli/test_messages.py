@@ -38,7 +38,7 @@ class Messages(CliTestCase):
                 self.assert_scene_fails(tiny(**{path: value}), pointer, "must be within", bound)
 
     def test_a_name_too_long_for_a_file_name_is_refused(self):
-        self.assert_scene_fails(tiny(name="n" * 101), "/name", "101 characters long, at most 100")
+        self.assert_scene_fails(tiny(name="n" * 101), "/name", "101 bytes long, at most 100")
 
     def test_an_overflow_in_a_set_value_is_pointed_at(self):
         scene = self.write("s.json", tiny())
@@ -74,6 +74,11 @@ class Messages(CliTestCase):
         line = self.error_line(proc)
         self.assertNotIn("\x1b", line)
         self.assertIn("\\x1b[31m", line)
+        # U+009B, the 8-bit CSI some terminals act on, is escaped too (its UTF-8 bytes C2 9B).
+        path = self.write("csi.json", text.replace('"name": "tiny"',
+                                                   '"bad\\u009b2J": 1, "name": "tiny"'))
+        line = self.error_line(test_cli.bubblesim("validate", path))
+        self.assertIn("bad\\xc2\\x9b2J", line)
 
     def test_a_number_too_large_for_a_double_is_pointed_at(self):
         base = tiny()

@@ -103,6 +103,46 @@ class OutputFolder(CliTestCase):
                                  ["report.json", "scene.resolved.json",
                                   "second.0001.vdb", "second.0002.vdb"])
 
+    def test_a_copied_in_resolved_scene_does_not_hide_the_frames(self):
+        # scene.resolved.json replaced by this scene's own (or by '{}'), report.json gone: the
+        # frames still name the other scene (a run went into the folder with exit 0).
+        first = self.scene("first", **{"time/frames": 2})
+        second = self.scene("second", **{"time/frames": 2})
+        for resolved in ("second's", "{}"):
+            with self.subTest(resolved=resolved):
+                out = os.path.join(self.tmp, "out_" + str(len(resolved)))
+                self.run_ok(first, "--out", out)
+                with open(os.path.join(out, "report.json")) as f:
+                    first_hash = json.load(f)["scene"]["hash"]
+                os.remove(os.path.join(out, "report.json"))
+                if resolved == "{}":
+                    text = "{}"
+                else:
+                    other = os.path.join(self.tmp, "other")
+                    self.run_ok(second, "--out", other)
+                    with open(os.path.join(other, "scene.resolved.json")) as f:
+                        text = f.read()
+                with open(os.path.join(out, "scene.resolved.json"), "w") as f:
+                    f.write(text)
+                proc = bubblesim("run", second, "--out", out)
+                self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
+                self.assertIn(first_hash, self.error_line(proc))
+
+    def test_a_fifo_in_the_folder_does_not_block_a_run(self):
+        # A FIFO as report.json or as the lock blocked `run` in open() until a signal.
+        scene = self.scene("fi")
+        out = os.path.join(self.tmp, "out")
+        self.run_ok(scene, "--out", out)
+        os.remove(os.path.join(out, "report.json"))
+        os.mkfifo(os.path.join(out, "report.json"))
+        proc = bubblesim("run", scene, "--out", out, "--threads", "1", timeout=30)
+        self.assertEqual(proc.returncode, OK, proc.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(out, "report.json")))
+        os.mkfifo(os.path.join(out, LOCK))
+        proc = bubblesim("run", scene, "--out", out, timeout=30)
+        self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
+        self.assertIn("names no run", self.error_line(proc))
+
     def test_only_a_runs_own_temporaries_are_removed(self):
         # .<file>.tmp.<pid> is what a run writes; a user's file that merely contains ".tmp."
         # stays.
