@@ -217,6 +217,20 @@ int clearOtherScene(const std::string& folder, const std::string& hash) {
   return removed;
 }
 
+void requireCheckpointPlaces(const std::string& folder) {
+  const std::string checkpoints = checkpointFolder(folder);
+  const FileKind kind = fileKind(checkpoints);
+  if (kind != FileKind::kMissing && kind != FileKind::kFolder)
+    throw CommandError{exit_code::kCannotCreate,
+                       checkpoints + ": " + fileKindProblem(kind) +
+                           " where the checkpoints go; remove it or choose another --out"};
+  for (const auto& [frame, path] : listCheckpoints(folder))
+    if (fileKind(path) == FileKind::kFolder)
+      throw CommandError{exit_code::kCannotCreate,
+                         path + ": is a folder where checkpoint " + std::to_string(frame) +
+                             " would be written; remove it or choose another --out"};
+}
+
 int removeStaleTemporaries(const std::string& folder) {
   int removed = 0;
   for (const std::string& where : {folder, checkpointFolder(folder)})

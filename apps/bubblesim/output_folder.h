@@ -51,6 +51,10 @@ class FolderLock {
 // scene's), its report, resolved scene and checkpoints. Returns the files removed.
 int clearOtherScene(const std::string& folder, const std::string& hash);
 
+// Refuses (exit 73) a folder whose checkpoints/ is not a folder, or that holds a folder where a
+// checkpoint file would be written (its rename would fail after the frame was simulated).
+void requireCheckpointPlaces(const std::string& folder);
+
 // With the lock held: removes the temporary files that killed runs left behind
 // (.<name>.tmp.<pid>, here and in checkpoints/). Returns the files removed.
 int removeStaleTemporaries(const std::string& folder);

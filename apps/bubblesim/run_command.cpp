@@ -200,6 +200,7 @@ std::unique_ptr<FolderLock> claimOutputFolder(const std::string& folder, const S
     throw CommandError{exit_code::kStopped, "stopped by signal " + std::to_string(g_signal.load()) +
                                                 " before the first frame; nothing was written"};
   ensureWritableFolder(folder);
+  requireCheckpointPlaces(folder);
   auto lock = std::make_unique<FolderLock>(folder);
   if (clear)
     warn(folder + ": --force: removed " + std::to_string(clearOtherScene(folder, scene.hash)) +

@@ -15,7 +15,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import test_cli  # noqa: E402  (the helpers and the tiny scene)
-from test_cli import BAD_SCENE, NO_INPUT, OK, CliTestCase, bubblesim, tiny  # noqa: E402
+from test_cli import BAD_SCENE, CANNOT_CREATE, NO_INPUT, OK, CliTestCase, bubblesim, tiny  # noqa: E402
 
 
 class HandedFiles(CliTestCase):
@@ -29,9 +29,11 @@ class HandedFiles(CliTestCase):
 
     def test_what_is_no_regular_file_in_a_checkpoints_place_is_skipped(self):
         # The 8370243 binary: a folder gave exit 70 "basic_filebuf::underflow", a link to
-        # /dev/zero grew to 16.8 GB and ran minutes, a FIFO hung.
+        # /dev/zero grew to 16.8 GB and ran minutes, a FIFO hung. A FIFO or a link is skipped
+        # (a new checkpoint's rename replaces it); a folder, which no rename can replace, is
+        # refused before anything is simulated.
         scene, run = self.checkpointed_run()
-        for kind in ("folder", "fifo", "link to /dev/zero"):
+        for kind in ("folder", "fifo", "link to /dev/zero", "checkpoints a fifo"):
             with self.subTest(kind=kind):
                 out = os.path.join(self.tmp, kind.replace(" ", "_").replace("/", "_"))
                 shutil.copytree(run, out)
@@ -41,16 +43,26 @@ class HandedFiles(CliTestCase):
                     os.mkdir(newest)
                 elif kind == "fifo":
                     os.mkfifo(newest)
-                else:
+                elif kind == "link to /dev/zero":
                     os.symlink("/dev/zero", newest)
+                else:
+                    shutil.rmtree(os.path.join(out, "checkpoints"))
+                    os.mkfifo(os.path.join(out, "checkpoints"))
+                before = sorted(os.listdir(out))
                 started = time.monotonic()
                 proc = bubblesim("run", scene, "--out", out, "--resume", "--frames", "1-2",
-                                 timeout=30)
+                                 "--checkpoint-every", "1", timeout=30)
                 self.assertLess(time.monotonic() - started, 20)
+                if kind in ("folder", "checkpoints a fifo"):
+                    self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
+                    self.assertIn("checkpoint", self.error_line(proc))
+                    self.assertEqual(sorted(os.listdir(out)), before)
+                    continue
                 self.assertEqual(proc.returncode, OK, proc.stderr)
                 self.assertIn("ckpt.0002.bin", proc.stderr)
                 self.assertIn("skipped", proc.stderr)
                 self.assertIn("resuming after frame 1", proc.stdout)
+                self.assertTrue(os.path.isfile(newest) and not os.path.islink(newest))
 
     def test_a_damaged_checkpoint_header_is_skipped_not_taken_for_another_scene(self):
         # A flipped byte in the scene hash made the resume refuse "the scene changed" (exit 65):
