@@ -54,7 +54,11 @@ Variation parseVariation(const std::string& argument) {
   for (const std::string& text : splitTopLevel(argument.substr(eq + 1), where)) {
     if (text.empty())
       throw SceneError(where, "empty value in the list (values are separated by single commas)");
-    v.values.push_back(parseOverrideValue(text, v.pointer));
+    try {
+      v.values.push_back(parseOverrideValue(text, v.pointer));
+    } catch (const SceneError& e) {  // e.g. a number too large for a double: its pointer, too
+      throw SceneError(where, e.what());
+    }
     v.texts.push_back(text);
   }
   return v;

@@ -45,6 +45,11 @@ class Messages(CliTestCase):
         proc = test_cli.bubblesim("validate", scene, "--set", "/gravity=[0,1e999]")
         self.assertEqual(proc.returncode, test_cli.BAD_SCENE, proc.stderr)
         self.assert_where(proc, "/gravity/1", "number overflow")
+        # In a sweep, the --vary argument is named too.
+        vary = "/gravity=[0,-9.8],[0,1e999]"
+        proc = test_cli.bubblesim("sweep", scene, "--vary", vary)
+        self.assertEqual(proc.returncode, test_cli.BAD_SCENE, proc.stderr)
+        self.assert_where(proc, "--vary " + vary, "/gravity/1", "number overflow")
 
     def test_sizes_and_advice_in_messages_are_readable(self):
         # 1e9 cells a side: the memory estimate in three significant digits, not 18.
