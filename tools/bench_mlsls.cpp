@@ -131,12 +131,18 @@ int main(int argc, char** argv) {
     for (int threads : options.threads) {
       omp_set_num_threads(threads);
       RegionalLevelSet<3> phi;
+      std::vector<OwnFit<3>> own;  // the particle-to-grid fits grid-to-particle takes over
       const double p2g = medianSeconds(options.repeat, [&] {
-        cpu::reconstructLevelSet(seeded, grid, band, settings, false, exact, phi);
+        cpu::reconstructLevelSet(seeded, grid, band, settings, false, exact, phi, nullptr, &own);
       });
-      // With the curvatures from its fits, as in a run with surface tension.
+      // With the curvatures from its fits, as in a run with surface tension: taking the fits
+      // particle-to-grid made, and fitting every particle itself.
       std::vector<double> fitted;
       const double g2p = medianSeconds(options.repeat, [&] {
+        ParticleSet<3> set = seeded;
+        cpu::correctParticles(phi, grid, settings, 1, 1, set, &fitted, &own);
+      });
+      const double g2p_refit = medianSeconds(options.repeat, [&] {
         ParticleSet<3> set = seeded;
         cpu::correctParticles(phi, grid, settings, 1, 1, set, &fitted);
       });
@@ -157,7 +163,8 @@ int main(int argc, char** argv) {
         curvature.run(state, dt);
       });
       const double refit = medianSeconds(options.repeat, [&] { curvature.run(state, dt); });
-      const double both = static_cast<double>(state.particles[0].size() + state.particles[1].size());
+      const double both =
+          static_cast<double>(state.particles[0].size() + state.particles[1].size());
       cpu::ParticleAdvection<3> advection(settings);
       const double adv = medianSeconds(options.repeat, [&] {
         state.particles.assign(1, seeded);
@@ -168,10 +175,11 @@ int main(int argc, char** argv) {
         const char* stage;
         double seconds, processed;
       };
-      for (const Row& row : {Row{"particle_to_grid", p2g, count}, Row{"grid_to_particle", g2p, count},
-                             Row{"interface_curvature", kappa, both},
-                             Row{"interface_curvature_refit", refit, both},
-                             Row{"advect_interfaces", adv, count}}) {
+      for (const Row& row :
+           {Row{"particle_to_grid", p2g, count}, Row{"grid_to_particle", g2p, count},
+            Row{"grid_to_particle_refit", g2p_refit, count},
+            Row{"interface_curvature", kappa, both}, Row{"interface_curvature_refit", refit, both},
+            Row{"advect_interfaces", adv, count}}) {
         const double rate = row.processed / row.seconds / threads;
         csv << seeded.size() << "," << n << "^3," << threads << "," << row.stage << ","
             << row.seconds << "," << rate << "\n";

@@ -14,6 +14,15 @@
 
 namespace bubblesim {
 
+// A particle's projection onto its own MLS fit (normal, signed distance) and the fit's
+// circle-consistent curvature there (docs/method.md §5); `valid` false where none was fitted.
+template <int D>
+struct OwnFit {
+  Vec<D> normal = Vec<D>::Zero();
+  double distance = 0.0, curvature = 0.0;
+  bool valid = false;
+};
+
 template <int D>
 struct SimState {
   Grid<D> grid;
@@ -31,6 +40,12 @@ struct SimState {
   // every substep rebuilds it before its use.
   std::vector<std::vector<double>> particle_curvature;
   std::int64_t particle_curvature_substep = -1;
+  // particle_own_fit[id][p]: particle p's own fit as particle_to_grid made it in substep
+  // particle_own_fit_substep (for the particles closest to a band cell; invalid for the rest).
+  // grid_to_particle of that substep takes it instead of fitting again: the same positions,
+  // normals and neighbours make the same fit. Not saved, like particle_curvature.
+  std::vector<std::vector<OwnFit<D>>> particle_own_fit;
+  std::int64_t particle_own_fit_substep = -1;
   double time = 0.0;
   int frame = 0;             // completed frames; frame f ends at time f / fps
   std::int64_t substep = 0;  // completed substeps since the start (keys reseeding draws)

@@ -66,8 +66,8 @@ void projectSeedsOntoMls(const ParticleSet<D>& old, const NeighbourGrid<D>& bins
     const std::size_t k = static_cast<std::size_t>(s);
     const std::int64_t p = bins.closest(seeds.position[k], settings.mls_radius * dx);
     if (p >= 0) {
-      const MlsFit<D> fit = fitMls(old, bins, static_cast<std::size_t>(p),
-                                   settings.mls_radius * dx, dx, MlsExtent::kPoints);
+      const MlsFit<D> fit = fitMls(old, bins, static_cast<std::size_t>(p), settings.mls_radius * dx,
+                                   dx, MlsExtent::kPoints);
       const MlsProjection<D> proj = projectOntoMls(fit, seeds.position[k]);
       seeds.position[k] = proj.point;
       seeds.normal[k] = proj.normal;
@@ -166,10 +166,13 @@ double correctRegionVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid, 
 template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
                                   const MlslsSettings& settings, int region, std::uint64_t draw,
-                                  ParticleSet<D>& particles, std::vector<double>* curvature) {
+                                  ParticleSet<D>& particles, std::vector<double>* curvature,
+                                  const std::vector<OwnFit<D>>* known) {
   CorrectionCounts counts;
   const double dx = grid.dx();
   counts.spray_removed = removeIsolatedParticles(grid, settings, particles);
+  // The spray rule renumbers the particles: then every fit is made here.
+  if (known && (counts.spray_removed > 0 || known->size() != particles.size())) known = nullptr;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
   // Positions stay where advection put them; normals come from each particle's own MLS fit
   // (the predicted normal of the advection only builds the fit's frame), and so, when asked,
@@ -186,19 +189,29 @@ CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>&
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const std::size_t q = static_cast<std::size_t>(p);
-      const MlsFit<D> fit =
-          fitMls(particles, old_bins, q, settings.mls_radius * dx, dx, MlsExtent::kPoints);
-      const MlsProjection<D> own = projectOntoMls(fit, particles.position[q]);
+      OwnFit<D> own;
+      if (known && (*known)[q].valid) {
+        own = (*known)[q];
+      } else {
+        const MlsFit<D> fit =
+            fitMls(particles, old_bins, q, settings.mls_radius * dx, dx, MlsExtent::kPoints);
+        const MlsProjection<D> at = projectOntoMls(fit, particles.position[q]);
+        own = {
+            at.normal, at.distance,
+            curvature
+                ? projectOntoMls(fit, particles.position[q], MlsModel::kCircleConsistent).curvature
+                : 0.0,
+            true};
+      }
       normals[q] = own.normal;
       off_surface[q] = max_offset > 0.0 && std::abs(own.distance) > max_offset &&
                                isCrowded(old_bins, particles.position[q], dx, crowded)
                            ? 1
                            : 0;
       if (curvature)
-        (*curvature)[q] =
-            normals[q].dot(particles.normal[q].normalized()) >= kSharedFitCosine
-                ? projectOntoMls(fit, particles.position[q], MlsModel::kCircleConsistent).curvature
-                : std::numeric_limits<double>::quiet_NaN();
+        (*curvature)[q] = normals[q].dot(particles.normal[q].normalized()) >= kSharedFitCosine
+                              ? own.curvature
+                              : std::numeric_limits<double>::quiet_NaN();
     }
     particles.normal = std::move(normals);
   }
@@ -282,16 +295,20 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
   CorrectionCounts total;
   state.particle_curvature.resize(fit_curvatures_ ? in.phi.size() : 0);
   for (std::size_t id = 0; id < in.phi.size(); ++id) {
-    const CorrectionCounts c = correctParticles(
-        in.phi[id], state.grid, this->settings_, static_cast<int>(id),
-        static_cast<std::uint64_t>(state.substep) + 1, state.particles[id],
-        fit_curvatures_ ? &state.particle_curvature[id] : nullptr);
+    const bool fitted =
+        state.particle_own_fit_substep == state.substep && id < state.particle_own_fit.size();
+    const CorrectionCounts c =
+        correctParticles(in.phi[id], state.grid, this->settings_, static_cast<int>(id),
+                         static_cast<std::uint64_t>(state.substep) + 1, state.particles[id],
+                         fit_curvatures_ ? &state.particle_curvature[id] : nullptr,
+                         fitted ? &state.particle_own_fit[id] : nullptr);
     total.reseeded_cells += c.reseeded_cells;
     total.removed += c.removed;
     total.spray_removed += c.spray_removed;
     total.off_surface_removed += c.off_surface_removed;
   }
   state.particle_curvature_substep = fit_curvatures_ ? state.substep : -1;
+  state.particle_own_fit_substep = -1;  // consumed: the particles change from here on
   double largest_shift = 0.0;
   if (this->settings_.volume_correction)
     for (std::size_t id = 1; id < in.phi.size(); ++id) {
@@ -308,10 +325,12 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
 
 template CorrectionCounts correctParticles<2>(const RegionalLevelSet<2>&, const Grid<2>&,
                                               const MlslsSettings&, int, std::uint64_t,
-                                              ParticleSet<2>&, std::vector<double>*);
+                                              ParticleSet<2>&, std::vector<double>*,
+                                              const std::vector<OwnFit<2>>*);
 template CorrectionCounts correctParticles<3>(const RegionalLevelSet<3>&, const Grid<3>&,
                                               const MlslsSettings&, int, std::uint64_t,
-                                              ParticleSet<3>&, std::vector<double>*);
+                                              ParticleSet<3>&, std::vector<double>*,
+                                              const std::vector<OwnFit<3>>*);
 template class GridToParticle<2>;
 template class GridToParticle<3>;
 

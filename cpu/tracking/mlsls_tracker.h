@@ -32,9 +32,9 @@ struct MlslsSettings {
   double mls_radius = param::kMlsRadius.number;                                 // r_MLS in cells
   double removal_radius = defaultRemovalRadius(defaultParticlesPerCell(2), 2);  // r_RM, cells
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);  // reseeding draws on it
-  int min_neighbours = static_cast<int>(param::kMinNeighbours.number);    // spray rule
+  int min_neighbours = static_cast<int>(param::kMinNeighbours.number);   // spray rule
   double max_surface_offset = defaultMaxSurfaceOffset(2);                // cells; 0: off
-  bool volume_correction = param::kVolumeCorrection.number != 0.0;      // particles held at V0
+  bool volume_correction = param::kVolumeCorrection.number != 0.0;       // particles held at V0
 
   static MlslsSettings fromScene(const Scene& scene);
 };
@@ -154,16 +154,19 @@ struct InterfaceTravel {
 // particle's normal past the end of a surface (a thin sheet's edge, a tip). Left alone, the
 // overlap fix turns two such "inside" claims into a new zero level that reseeding fills with
 // particles: bubbles grew by new pieces beside them (docs/validation.md, extremes). Returns
-// the number of fits that fell back below quadratic.
+// the number of fits that fell back below quadratic. With `own`, each fitted particle's
+// projection onto its own fit (SimState::particle_own_fit), one entry per particle.
 template <int D>
 std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& grid, float band,
                                 const MlslsSettings& settings, bool whole_grid,
                                 const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi,
-                                const InterfaceTravel* travel = nullptr);
+                                const InterfaceTravel* travel = nullptr,
+                                std::vector<OwnFit<D>>* own = nullptr);
 
 // Grid-to-particle for one region: normals from the particles' MLS fits, reseeding, removal;
 // with `curvature`, each surviving particle's circle-consistent curvature from the same fit
-// (NaN for the reseeded ones), in the particles' final order.
+// (NaN for the reseeded ones), in the particles' final order. `known` (one entry per particle,
+// from reconstructLevelSet's `own` on the same particles) spares the fits it holds.
 struct CorrectionCounts {
   std::size_t reseeded_cells = 0, removed = 0;
   std::size_t spray_removed = 0;  // particles of too few same-facing neighbours (the spray rule)
@@ -173,6 +176,7 @@ template <int D>
 CorrectionCounts correctParticles(const RegionalLevelSet<D>& phi, const Grid<D>& grid,
                                   const MlslsSettings& settings, int region, std::uint64_t draw,
                                   ParticleSet<D>& particles,
-                                  std::vector<double>* curvature = nullptr);
+                                  std::vector<double>* curvature = nullptr,
+                                  const std::vector<OwnFit<D>>* known = nullptr);
 
 }  // namespace bubblesim::cpu

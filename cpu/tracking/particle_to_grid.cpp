@@ -210,7 +210,7 @@ template <int D>
 BandFits<D> fitBand(const ParticleSet<D>& particles, const Grid<D>& grid,
                     const NeighbourGrid<D>& neighbours, const RegionalLevelSet<D>& phi,
                     const std::vector<std::int32_t>& closest, double r_cp, double r_mls,
-                    std::vector<char>& status) {
+                    std::vector<char>& status, std::vector<OwnFit<D>>* own) {
   const std::size_t count = phi.storedCells();
   BandFits<D> band;
   band.slot.assign(particles.size(), -1);
@@ -231,10 +231,19 @@ BandFits<D> fitBand(const ParticleSet<D>& particles, const Grid<D>& grid,
   for (std::size_t n = 0; n < count; ++n)
     if (status[n] != kBand) status[n] = kUnknown;
   band.fits.resize(fitted.size());
+  if (own) own->assign(particles.size(), OwnFit<D>{});
 #pragma omp parallel for schedule(dynamic, 64)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(fitted.size()); ++k)
-    band.fits[static_cast<std::size_t>(k)] =
-        fitMls(particles, neighbours, fitted[static_cast<std::size_t>(k)], r_mls, grid.dx());
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(fitted.size()); ++k) {
+    const std::size_t p = fitted[static_cast<std::size_t>(k)];
+    MlsFit<D>& fit = band.fits[static_cast<std::size_t>(k)];
+    fit = fitMls(particles, neighbours, p, r_mls, grid.dx());
+    if (!own) continue;
+    // What grid_to_particle needs of this fit (the hull clamps a projection as the points do).
+    const MlsProjection<D> at = projectOntoMls(fit, particles.position[p]);
+    (*own)[p] = {at.normal, at.distance,
+                 projectOntoMls(fit, particles.position[p], MlsModel::kCircleConsistent).curvature,
+                 true};
+  }
   return band;
 }
 
@@ -321,7 +330,8 @@ template <int D>
 std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& grid, float band,
                                 const MlslsSettings& settings, bool whole_grid,
                                 const RegionalLevelSet<D>& previous, RegionalLevelSet<D>& phi,
-                                const InterfaceTravel* travel) {
+                                const InterfaceTravel* travel, std::vector<OwnFit<D>>* own) {
+  if (own) own->clear();
   const double dx = grid.dx();
   const double r_cp = band;
   const int reach = static_cast<int>(std::ceil(r_cp / dx)) + 1;
@@ -341,7 +351,7 @@ std::size_t reconstructLevelSet(const ParticleSet<D>& particles, const Grid<D>& 
   const std::vector<std::int32_t> closest =
       closestParticles(particles, grid, neighbours, box, reach, status);
   const BandFits<D> fits = fitBand(particles, grid, neighbours, phi, closest, r_cp,
-                                   settings.mls_radius * dx, status);
+                                   settings.mls_radius * dx, status, own);
   signedDistanceOnBand(particles, grid, fits, closest, previous, travel, phi);
   signOutsideBand(box, status, band, previous, phi);
   std::size_t fallbacks = 0;
@@ -354,13 +364,16 @@ void ParticleToGrid<D>::run(SimState<D>& state, double dt) {
   const InterfaceTravel travel{constView(state.velocity), dt};
   InterfaceState<D>& in = state.interfaces;
   std::size_t particles = 0, band_cells = 0, fallbacks = 0;
+  state.particle_own_fit.resize(in.phi.size());
   for (std::size_t id = 0; id < in.phi.size(); ++id) {
     RegionalLevelSet<D> rebuilt;
-    fallbacks += reconstructLevelSet(state.particles[id], state.grid, in.band, this->settings_,
-                                     id == 0, in.phi[id], rebuilt, &travel);
+    fallbacks +=
+        reconstructLevelSet(state.particles[id], state.grid, in.band, this->settings_, id == 0,
+                            in.phi[id], rebuilt, &travel, &state.particle_own_fit[id]);
     in.phi[id] = std::move(rebuilt);
     particles += state.particles[id].size();
   }
+  state.particle_own_fit_substep = state.substep;
   projectOverlapsAndRebuild(in);
   for (const RegionalLevelSet<D>& phi : in.phi)
     for (std::size_t n = 0; n < phi.storedCells(); ++n)
@@ -372,10 +385,12 @@ void ParticleToGrid<D>::run(SimState<D>& state, double dt) {
 
 template std::size_t reconstructLevelSet<2>(const ParticleSet<2>&, const Grid<2>&, float,
                                             const MlslsSettings&, bool, const RegionalLevelSet<2>&,
-                                            RegionalLevelSet<2>&, const InterfaceTravel*);
+                                            RegionalLevelSet<2>&, const InterfaceTravel*,
+                                            std::vector<OwnFit<2>>*);
 template std::size_t reconstructLevelSet<3>(const ParticleSet<3>&, const Grid<3>&, float,
                                             const MlslsSettings&, bool, const RegionalLevelSet<3>&,
-                                            RegionalLevelSet<3>&, const InterfaceTravel*);
+                                            RegionalLevelSet<3>&, const InterfaceTravel*,
+                                            std::vector<OwnFit<3>>*);
 template class ParticleToGrid<2>;
 template class ParticleToGrid<3>;
 
