@@ -17,6 +17,7 @@ add_executable(bubblesim_unit_tests
   unit/test_scene_parser.cpp
   unit/test_parameters.cpp
   unit/test_scene_source.cpp
+  unit/test_printable_text.cpp
   unit/test_sweep.cpp
   unit/test_shape_sdf.cpp
   unit/test_height_function_curvature.cpp

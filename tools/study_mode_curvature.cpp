@@ -231,7 +231,9 @@ int main(int argc, char** argv) {
       nlohmann::json doc = base;
       doc["domain"]["resolution"] = static_cast<int>(std::lround(cells * size / (2 * radius)));
       std::printf("D/dx = %d, tracker %s\n", cells,
-                  doc["method"].value("tracker", std::string("mlsls")).c_str());
+                  doc.value("method", nlohmann::json::object())
+                      .value("tracker", std::string("mlsls"))
+                      .c_str());
       measureWhileMoving(doc, options.frames);
     }
     return 0;

@@ -18,6 +18,7 @@
 
 #include "apps/bubblesim/commands.h"
 #include "apps/bubblesim/exit_codes.h"
+#include "apps/bubblesim/message_text.h"
 #include "core/io/checkpoint.h"
 #include "core/io/disk_space.h"
 #include "core/io/regular_file.h"
@@ -81,10 +82,21 @@ bool isTemporaryName(const std::string& name) {
 std::string otherScenesHash(const std::string& folder, const std::string& hash) {
   for (const auto& checkpoint : listCheckpoints(folder)) {
     const std::string written_for = checkpointSceneHash(checkpoint.second);
-    if (!written_for.empty() && written_for != hash) return written_for;
+    if (written_for.empty() || written_for == hash) continue;
+    try {  // the header is unchecked: only a checkpoint that validates names another scene
+      if (readCheckpoint(checkpoint.second).scene_hash == written_for) return written_for;
+    } catch (const CheckpointError&) {
+    }
   }
   const auto frames = otherScenesFrames(folder, hash);
   return frames.empty() ? std::string() : vdbSceneHash(frames.front());
+}
+
+// object[key] if it is a string, else "" (a damaged file may hold any type there).
+std::string stringField(const nlohmann::json& object, const char* key) {
+  return object.is_object() && object.contains(key) && object[key].is_string()
+             ? object[key].get<std::string>()
+             : std::string();
 }
 
 // A report.json bubblesim could have written can be large (a row per frame), not this large.
@@ -106,12 +118,13 @@ FolderOwner folderOwner(const std::string& folder, const Scene& scene) {
   const nlohmann::json resolved = readFolderJson(folder + "/scene.resolved.json");
   if (report.is_object() && report.contains("scene") && report["scene"].is_object()) {
     owner.present = true;
-    owner.hash = report["scene"].value("hash", "");
-    owner.name = report["scene"].value("name", "");
+    const nlohmann::json& described = report["scene"];
+    owner.hash = stringField(described, "hash");
+    owner.name = stringField(described, "name");
     owner.same_scene = owner.hash == scene.hash;
   } else if (resolved.is_object() && resolved.contains("name")) {
     owner.present = true;  // a run that ended before its first frame's report
-    owner.name = resolved["name"].is_string() ? resolved["name"].get<std::string>() : "";
+    owner.name = stringField(resolved, "name");
     owner.hash = sceneHashOf(resolved);
     owner.same_scene = resolved == scene.resolved;
   }
@@ -124,6 +137,7 @@ FolderOwner folderOwner(const std::string& folder, const Scene& scene) {
       owner.same_scene = false;
       owner.hash = other;
       owner.name.clear();
+      owner.from_outputs = true;
     }
   }
   return owner;
@@ -171,13 +185,17 @@ FolderLock::FolderLock(const std::string& folder) : path_(pathIn(folder)) {
       throw CommandError{exit_code::kCannotCreate,
                          path_ + ": cannot create the lock file: " + std::strerror(errno)};
     const nlohmann::json held = readFolderJson(path_);
-    const long pid = held.is_object() ? held.value("pid", 0L) : 0L;
-    const std::string holder = held.is_object() ? held.value("host", "") : "";
+    const long pid = held.is_object() && held.contains("pid") && held["pid"].is_number_integer()
+                         ? held["pid"].get<long>()
+                         : 0L;
+    const std::string holder = stringField(held, "host");
     const bool gone =
         holder == host && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
     if (gone && attempt == 0) {
-      std::cerr << "bubblesim: warning: " << path_ << ": removing the stale lock of pid " << pid
-                << " (no such process on " << host << ")\n";
+      std::cerr << "bubblesim: warning: "
+                << readableMessage(path_ + ": removing the stale lock of pid " +
+                                   std::to_string(pid) + " (no such process on " + host + ")")
+                << "\n";
       removeFile(path_);
       continue;
     }
@@ -222,8 +240,10 @@ void requireCheckpointPlaces(const std::string& folder) {
   const FileKind kind = fileKind(checkpoints);
   if (kind != FileKind::kMissing && kind != FileKind::kFolder)
     throw CommandError{exit_code::kCannotCreate,
-                       checkpoints + ": " + fileKindProblem(kind) +
-                           " where the checkpoints go; remove it or choose another --out"};
+                       checkpoints + ": " +
+                           (kind == FileKind::kRegular ? "is a file" : fileKindProblem(kind)) +
+                           " where the checkpoints' folder goes; remove it or choose another "
+                           "--out"};
   for (const auto& [frame, path] : listCheckpoints(folder))
     if (fileKind(path) == FileKind::kFolder)
       throw CommandError{exit_code::kCannotCreate,

@@ -15,6 +15,7 @@ namespace bubblesim {
 struct FolderOwner {
   bool present = false;  // a report.json, scene.resolved.json, or another scene's frames
   bool same_scene = true;
+  bool from_outputs = false;  // known only from the frames' or checkpoints' own scene hash
   std::string hash, name;
 };
 

@@ -20,9 +20,10 @@ inline std::string solveFailure(int iterations, int max_iterations, double resid
   }
   why << iterations << " of at most " << max_iterations << " iterations, relative residual "
       << residual << " > /method/pressure/tolerance " << tolerance;
-  if (iterations < max_iterations)  // stopped before its iterations ran out: a breakdown
-    why << ": the solver broke down (the system lost its positive definiteness: the state holds "
-           "extreme or damaged values), more iterations would not help";
+  if (iterations < max_iterations)  // stopped before its iterations ran out
+    why << ": the solver stopped early, stalled at round-off or broken down (more iterations "
+           "would not help): loosen /method/pressure/tolerance, or look for extreme values in "
+           "the state";
   else
     why << "; raise /method/pressure/max_iterations, or loosen /method/pressure/tolerance";
   return why.str();

@@ -21,8 +21,10 @@ namespace {
 
 constexpr char kMagic[4] = {'B', 'S', 'C', 'K'};
 
-std::uint64_t fnv1a64(const char* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
+constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ull;
+
+// FNV-1a 64 of `n` bytes, continuing from `h` (kFnvOffset to start).
+std::uint64_t fnv1a64(const char* data, std::size_t n, std::uint64_t h = kFnvOffset) {
   for (std::size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(data[i]);
     h *= 0x100000001b3ull;
@@ -35,11 +37,10 @@ std::uint64_t fnv1a64(const char* data, std::size_t n) {
 std::uint64_t checkpointChecksum(std::uint32_t version, const std::string& scene_hash, int frame,
                                  const char* payload, std::size_t size) {
   if (version == 2) return fnv1a64(payload, size);
-  std::vector<char> covered;
-  state_bytes::putString(covered, scene_hash);
-  state_bytes::put<std::int32_t>(covered, frame);
-  covered.insert(covered.end(), payload, payload + size);
-  return fnv1a64(covered.data(), covered.size());
+  std::vector<char> header;  // hashed first, then the payload in place (no copy of a large state)
+  state_bytes::putString(header, scene_hash);
+  state_bytes::put<std::int32_t>(header, frame);
+  return fnv1a64(payload, size, fnv1a64(header.data(), header.size()));
 }
 
 }  // namespace

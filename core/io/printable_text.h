@@ -22,7 +22,12 @@ inline std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
   if (length == 0 || lead > 0xF4 || i + length > text.size()) return 0;
   for (std::size_t k = 1; k < length; ++k)
     if ((byte(i + k) & 0xC0) != 0x80) return 0;
-  if (lead == 0xC2 && byte(i + 1) < 0xA0) return 0;  // a C1 control: escaped byte by byte
+  const unsigned char second = byte(i + 1);
+  if (lead == 0xC2 && second < 0xA0) return 0;  // a C1 control: escaped byte by byte
+  // RFC 3629: no overlong forms, no surrogates, nothing past U+10FFFF.
+  if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second > 0x9F) ||
+      (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second > 0x8F))
+    return 0;
   return length;
 }
 

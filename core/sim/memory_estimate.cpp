@@ -73,7 +73,7 @@ std::size_t availableHostBytes() {
   return 0;
 }
 
-// Three significant digits past the largest unit too (1.83e+05 EiB, not 18 digits).
+// Two decimals in the largest fitting unit; three significant digits past the largest unit.
 std::string formatBytes(double bytes) {
   const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
   int u = 0;
@@ -82,10 +82,11 @@ std::string formatBytes(double bytes) {
     ++u;
   }
   char text[48];
+  const bool beyond_units = u == 6 && bytes >= 1000;  // 1.83e+05 EiB, not 18 digits
   std::snprintf(text, sizeof text,
                 u == 0         ? "%.0f %s"
-                : bytes < 1000 ? "%.2f %s"
-                               : "%.3g %s",
+                : beyond_units ? "%.3g %s"
+                               : "%.2f %s",
                 bytes, units[u]);
   return text;
 }

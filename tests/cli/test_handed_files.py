@@ -79,6 +79,14 @@ class HandedFiles(CliTestCase):
         self.assertIn("ckpt.0002.bin", proc.stderr)
         self.assertIn("checksum", proc.stderr)
         self.assertIn("resuming after frame 1", proc.stdout)
+        # Nor does the damaged header make the folder another scene's for a fresh run.
+        with open(newest, "r+b") as f:
+            f.seek(16)
+            digit = f.read(1)
+            f.seek(16)
+            f.write(b"0" if digit != b"0" else b"1")
+        proc = bubblesim("run", scene, "--out", out, "--frames", "1-2")
+        self.assertEqual(proc.returncode, OK, proc.stderr)
 
     def test_a_version_2_checkpoint_is_still_read(self):
         # Version 2's checksum covered the payload only; a job resumed with a newer build keeps

@@ -142,6 +142,20 @@ class OutputFolder(CliTestCase):
         proc = bubblesim("run", scene, "--out", out, timeout=30)
         self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
         self.assertIn("names no run", self.error_line(proc))
+        # A lock whose fields have the wrong types names no run either (it gave exit 70).
+        os.remove(os.path.join(out, LOCK))
+        with open(os.path.join(out, LOCK), "w") as f:
+            json.dump({"pid": "x", "host": 5}, f)
+        proc = bubblesim("run", scene, "--out", out, timeout=30)
+        self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
+        self.assertIn("names no run", self.error_line(proc))
+        os.remove(os.path.join(out, LOCK))
+        # checkpoints/ as a plain file: refused, and the message says what is there.
+        with open(os.path.join(out, "checkpoints"), "w") as f:
+            f.write("x")
+        proc = bubblesim("run", scene, "--out", out, timeout=30)
+        self.assertEqual(proc.returncode, CANNOT_CREATE, proc.stderr)
+        self.assertIn("checkpoints: is a file", self.error_line(proc))
 
     def test_only_a_runs_own_temporaries_are_removed(self):
         # .<file>.tmp.<pid> is what a run writes; a user's file that merely contains ".tmp."

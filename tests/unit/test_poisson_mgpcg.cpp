@@ -579,10 +579,10 @@ TEST(TestSolveFailure, ANanResidualIsReportedAsABlowUp) {
   const std::string slow = solveFailure(200, 200, 3e-5, 1e-6);
   EXPECT_NE(slow.find("200 of at most 200 iterations"), std::string::npos) << slow;
   EXPECT_NE(slow.find("raise /method/pressure/max_iterations"), std::string::npos) << slow;
-  // Stopped before the iterations ran out (a crafted checkpoint stalled at 0 of 500): a
-  // breakdown, and more iterations are not the advice.
+  // Stopped before the iterations ran out (a crafted checkpoint stalled at 0 of 500): more
+  // iterations are not the advice.
   const std::string stalled = solveFailure(0, 500, 90.3, 1e-6);
-  EXPECT_NE(stalled.find("broke down"), std::string::npos) << stalled;
+  EXPECT_NE(stalled.find("stopped early"), std::string::npos) << stalled;
   EXPECT_EQ(stalled.find("raise"), std::string::npos) << stalled;
 }
 
