@@ -43,7 +43,8 @@ struct SimState {
   // particle_own_fit[id][p]: particle p's own fit as particle_to_grid made it in substep
   // particle_own_fit_substep (for the particles closest to a band cell; invalid for the rest).
   // grid_to_particle of that substep takes it instead of fitting again: the same positions,
-  // normals and neighbours make the same fit. Not saved, like particle_curvature.
+  // normals and neighbours make the same fit (the default scene: bit-identical frames). Not
+  // saved, like particle_curvature.
   std::vector<std::vector<OwnFit<D>>> particle_own_fit;
   std::int64_t particle_own_fit_substep = -1;
   double time = 0.0;

@@ -238,7 +238,9 @@ BandFits<D> fitBand(const ParticleSet<D>& particles, const Grid<D>& grid,
     MlsFit<D>& fit = band.fits[static_cast<std::size_t>(k)];
     fit = fitMls(particles, neighbours, p, r_mls, grid.dx());
     if (!own) continue;
-    // What grid_to_particle needs of this fit (the hull clamps a projection as the points do).
+    // What grid_to_particle needs of this fit. The hull clamps a projection as the points do,
+    // up to rounding where a 3D hull drops a point within rounding of an edge
+    // (TestMlsSurface.GridToParticleTakingParticleToGridsFitsMatchesFittingAgain).
     const MlsProjection<D> at = projectOntoMls(fit, particles.position[p]);
     (*own)[p] = {at.normal, at.distance,
                  projectOntoMls(fit, particles.position[p], MlsModel::kCircleConsistent).curvature,

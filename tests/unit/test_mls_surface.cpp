@@ -397,3 +397,48 @@ TEST(TestMlsSurface, ReseedingKeepsEveryInterfaceCellPopulated) {
 
 }  // namespace
 }  // namespace bubblesim::cpu
+
+namespace bubblesim::cpu {
+namespace {
+
+// Grid-to-particle taking particle-to-grid's fits (SimState::particle_own_fit) ends where fitting
+// every particle again ends: same particles, normals and curvatures. The points' and the hull's
+// extents clamp a projection alike up to rounding (a 3D hull may drop a point within rounding of
+// an edge), so the comparison allows 1e-12.
+template <int D>
+void expectSharedFitsMatchRefits(int cells, double radius_cells) {
+  const Grid<D> grid = unitGrid<D>(cells);
+  const double dx = grid.dx();
+  Vec<D> centre = Vec<D>::Constant(0.5);
+  centre[1] = 0.52;
+  const float band = static_cast<float>(4.5 * dx);
+  const RegionalLevelSet<D> exact = sphereLevelSet(grid, centre, radius_cells * dx, band);
+  MlslsSettings settings;
+  const ParticleSet<D> seeded = seedParticles(exact, grid, settings, 1, 0);
+  RegionalLevelSet<D> phi;
+  std::vector<OwnFit<D>> own;
+  reconstructLevelSet(seeded, grid, band, settings, false, exact, phi, nullptr, &own);
+  std::size_t shared = 0;
+  for (const OwnFit<D>& f : own) shared += f.valid ? 1 : 0;
+  EXPECT_GT(shared, seeded.size() / 4);
+  ParticleSet<D> refit = seeded, taken = seeded;
+  std::vector<double> refit_curvature, taken_curvature;
+  correctParticles(phi, grid, settings, 1, 1, refit, &refit_curvature);
+  correctParticles(phi, grid, settings, 1, 1, taken, &taken_curvature, &own);
+  ASSERT_EQ(refit.size(), taken.size());
+  for (std::size_t p = 0; p < refit.size(); ++p) {
+    EXPECT_LT((refit.position[p] - taken.position[p]).norm(), 1e-12 * dx) << p;
+    EXPECT_LT((refit.normal[p] - taken.normal[p]).norm(), 1e-12) << p;
+    if (!std::isnan(refit_curvature[p])) {
+      EXPECT_NEAR(refit_curvature[p], taken_curvature[p], 1e-12 / dx) << p;
+    }
+  }
+}
+
+TEST(TestMlsSurface, GridToParticleTakingParticleToGridsFitsMatchesFittingAgain) {
+  expectSharedFitsMatchRefits<2>(48, 10);
+  expectSharedFitsMatchRefits<3>(32, 8);
+}
+
+}  // namespace
+}  // namespace bubblesim::cpu
