@@ -59,13 +59,17 @@ bool endsWith(const std::string& text, const std::string& tail) {
 }
 
 // The VDB files directly in `folder` that bubblesim wrote for a scene other than `hash` (their
-// "scene_hash" metadata says so).
-std::vector<std::string> otherScenesFrames(const std::string& folder, const std::string& hash) {
-  std::vector<std::string> frames;
+// "scene_hash" metadata says so), with that scene's hash; with `first_only`, the first of them.
+std::vector<std::pair<std::string, std::string>> otherScenesFrames(const std::string& folder,
+                                                                   const std::string& hash,
+                                                                   bool first_only = false) {
+  std::vector<std::pair<std::string, std::string>> frames;
   for (const std::string& name : entriesOf(folder)) {
     if (!endsWith(name, ".vdb")) continue;
     const std::string written_for = vdbSceneHash(folder + "/" + name);
-    if (!written_for.empty() && written_for != hash) frames.push_back(folder + "/" + name);
+    if (written_for.empty() || written_for == hash) continue;
+    frames.emplace_back(folder + "/" + name, written_for);
+    if (first_only) break;
   }
   return frames;
 }
@@ -88,8 +92,8 @@ std::string otherScenesHash(const std::string& folder, const std::string& hash) 
     } catch (const CheckpointError&) {
     }
   }
-  const auto frames = otherScenesFrames(folder, hash);
-  return frames.empty() ? std::string() : vdbSceneHash(frames.front());
+  const auto frames = otherScenesFrames(folder, hash, /*first_only=*/true);
+  return frames.empty() ? std::string() : frames.front().second;
 }
 
 // object[key] if it is a string, else "" (a damaged file may hold any type there).
@@ -145,10 +149,10 @@ FolderOwner folderOwner(const std::string& folder, const Scene& scene) {
 
 void requireOwnFolder(const std::string& folder, const FolderOwner& owner, bool force) {
   if (!owner.present || owner.same_scene || force) return;
-  const std::string which = owner.name.empty()
+  const std::string which = owner.from_outputs
                                 ? "scene (hash " + owner.hash +
-                                      ", from its frames or checkpoints: report.json and "
-                                      "scene.resolved.json are missing or damaged)"
+                                      ", from its frames or checkpoints, whatever report.json "
+                                      "and scene.resolved.json say)"
                                 : "scene \"" + owner.name + "\"" +
                                       (owner.hash.empty() ? "" : " (hash " + owner.hash + ")");
   throw CommandError{exit_code::kCannotCreate,
@@ -219,7 +223,7 @@ FolderLock::~FolderLock() {
 int clearOtherScene(const std::string& folder, const std::string& hash) {
   int removed = 0;
   // Those its own metadata marks as another scene's, also where the report cannot list them.
-  for (const std::string& frame : otherScenesFrames(folder, hash))
+  for (const auto& [frame, written_for] : otherScenesFrames(folder, hash))
     removed += removeFile(frame) ? 1 : 0;
   const nlohmann::json report = readFolderJson(folder + "/report.json");
   if (report.is_object() && report.contains("frames") && report["frames"].is_array())

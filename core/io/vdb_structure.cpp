@@ -97,8 +97,7 @@ void walkMetadata(BoundedReader& r, const char* wanted = nullptr, std::string* f
     const std::string type = r.string("a metadata type name");
     const std::uint32_t size = r.value<std::uint32_t>("a metadata value's size");
     if (wanted != nullptr && name == wanted && type == "string" && size <= kLongestKeptValue) {
-      r.require(size, "a metadata value");
-      *found = std::string(size, '\0');
+      *found = std::string(size, '\0');  // read() checks the size against the bytes left
       r.read(found->data(), size, "a metadata value");
     } else {
       r.skip(size, "a metadata value");
