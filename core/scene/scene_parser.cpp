@@ -61,6 +61,19 @@ void requireRegionGridName(const std::string& value, const std::string& pointer)
                                     "region name");
 }
 
+// "$comment": one string, or an array of strings for a comment of several lines.
+void requireCommentText(const nlohmann::json& document) {
+  const auto comment = document.find("$comment");
+  if (comment == document.end() || comment->is_string()) return;
+  if (comment->is_array()) {
+    for (std::size_t i = 0; i < comment->size(); ++i)
+      if (!(*comment)[i].is_string())
+        throw SceneError("/$comment/" + std::to_string(i), "must be a string");
+    return;
+  }
+  throw SceneError("/$comment", "must be a string or an array of strings");
+}
+
 // The index of `value`, a choice already checked, among p's options: BoundaryKind and
 // TrackerKind list their values in that order.
 int optionIndex(const Parameter& p, const std::string& value) {
@@ -501,9 +514,12 @@ Scene parseScene(json document, const std::string& name) {
   root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
   root.rejectNotSupportedYet("emitters", "bubble emitters");
   scene.events = parseEvents(root.array(keyOf(param::kEvents), /*required=*/false), scene);
-  root.allow("$schema");  // for editors; not part of the resolved scene
+  root.allow("$schema");   // for editors; not part of the resolved scene
+  root.allow("$comment");  // what the scene shows, for its readers; not part of it either
   root.rejectUnknownKeys();
-  if (document.contains("$schema")) document.erase("$schema");
+  requireCommentText(document);
+  for (const char* key : {"$schema", "$comment"})
+    if (document.contains(key)) document.erase(key);
 
   scene.resolved = std::move(document);
   scene.hash = sceneHashOf(scene.resolved);

@@ -288,6 +288,26 @@ TEST(TestSceneParser, SchemaKeyIsAllowedAndDropped) {
   EXPECT_FALSE(s.resolved.contains("$schema"));
 }
 
+TEST(TestSceneParser, CommentIsDroppedAndLeavesTheHashAsItWas) {
+  json doc = bubbleScene2D();
+  const std::string hash = parseScene(doc, "t").hash;
+  doc["$comment"] = "what the scene shows";
+  EXPECT_EQ(parseScene(doc, "t").hash, hash);
+  doc["$comment"] = {"first line", "second line"};
+  const Scene s = parseScene(doc, "t");
+  EXPECT_FALSE(s.resolved.contains("$comment"));
+  EXPECT_EQ(s.hash, hash);
+}
+
+TEST(TestSceneParser, CommentThatIsNoTextIsAnError) {
+  json doc = bubbleScene2D();
+  doc["$comment"] = 3;
+  EXPECT_EQ(errorPointer(doc), "/$comment");
+  EXPECT_NE(errorText(doc).find("a string or an array of strings"), std::string::npos);
+  doc["$comment"] = {"a line", 4};
+  EXPECT_EQ(errorPointer(doc), "/$comment/1");
+}
+
 // Regression (tools/fuzz.sh, docs/reliability.md): a resolution of 4.97e50 was cast to int
 // (undefined behaviour, caught by UBSan); so was the cell count one resolution number implies.
 TEST(TestSceneParser, HugeResolutionsAreRangeErrors) {
