@@ -81,6 +81,7 @@ python_test(stands_alone repository/test_stands_alone.py repository 60 ${PROJECT
 python_test(vdb_roundtrip io/test_vdb_roundtrip.py io 300 ${BUBBLESIM_BINARY})
 python_test(report_volumes io/test_report_volumes.py io 300 ${BUBBLESIM_BINARY})
 python_test(preview io/test_preview.py io 120 ${BUBBLESIM_BINARY})
+python_test(plateau_angles io/test_plateau_angles.py io 300 ${BUBBLESIM_BINARY})
 python_test(default_surface render/test_default_surface.py validation 600 ${BUBBLESIM_BINARY})
 python_test(scene_schema schema/test_schema.py schema 300 ${PROJECT_SOURCE_DIR}/configs
             ${BUBBLESIM_BINARY})
