@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Plateau study (issue #17): the paper's dry four-bubble cluster, its junction angles and its
+bubbles' volumes over time, per tracker.
+
+Usage: tools/study_plateau.py path/to/bubblesim [--trackers mlsls,levelset]
+           [--resolutions 128] [--frames 6,12,24] [--threads 2] [--set /ptr=value ...]
+           [--label NAME] [--out docs/validation]
+
+For each tracker and resolution it runs configs/paper/four_bubbles_2d.json and, at each frame
+asked, measures the angles at the junctions of three bubbles with tools/plateau_angles.py (their
+largest deviation from 120 degrees) and each bubble's volume against its first frame's (from
+report.json). Writes plateau_<label>.csv beside printing a table.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import plateau_angles  # noqa: E402
+from study_common import machine_description, timed_run  # noqa: E402
+
+SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "four_bubbles_2d.json")
+
+
+def study(binary, tracker, resolution, frames, threads, sets, folder):
+    out = os.path.join(folder, f"{tracker}_{resolution}")
+    command = [binary, "run", SCENE, "--out", out, "--threads", str(threads),
+               "--frames", f"1-{max(frames)}", "--set", f'/method/tracker="{tracker}"',
+               "--set", f"/domain/resolution=[{resolution},{resolution}]"]
+    for s in sets:
+        command += ["--set", s]
+    failure, wall = timed_run(command, 3600)
+    rows = []
+    if failure:
+        return [{"tracker": tracker, "resolution": resolution, "frame": "", "status": failure}]
+    with open(os.path.join(out, "report.json")) as f:
+        report = json.load(f)
+    first = {r["name"]: r["volume"] for r in report["frames"][0]["regions"] if r["id"] != 0}
+    for frame in frames:
+        entry = report["frames"][frame - 1]
+        volumes = {r["name"]: r["volume"] for r in entry["regions"]}
+        drift = max(abs(volumes.get(n, 0.0) / v - 1) for n, v in first.items())
+        junctions = plateau_angles.measure(os.path.join(out, f"four_bubbles.{frame:04d}.vdb"))
+        angles = [a for j in junctions if j["angles_degrees"] for a in j["angles_degrees"]]
+        fitted = sum(1 for j in junctions if j["angles_degrees"])
+        rows.append({
+            "tracker": tracker, "resolution": resolution, "frame": frame,
+            "time_s": entry.get("time", frame / 24), "junctions": len(junctions),
+            "fitted": fitted,
+            "largest_angle_deviation_percent": (
+                round(100 * max(abs(a / 120 - 1) for a in angles), 2) if angles else ""),
+            "angles_degrees": " ".join(f"{a:.1f}" for a in angles),
+            "largest_volume_drift_percent": round(100 * drift, 3),
+            "wall_s": round(wall, 1), "status": "ok"})
+    return rows
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("binary")
+    parser.add_argument("--trackers", default="mlsls,levelset")
+    parser.add_argument("--resolutions", default="128")
+    parser.add_argument("--frames", default="6,12,24")
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--set", action="append", default=[], dest="sets")
+    parser.add_argument("--label", default="study")
+    parser.add_argument("--out", default=os.path.join(os.path.dirname(HERE), "docs",
+                                                      "validation"))
+    args = parser.parse_args()
+    frames = [int(f) for f in args.frames.split(",")]
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for tracker in args.trackers.split(","):
+            for resolution in (int(r) for r in args.resolutions.split(",")):
+                rows += study(args.binary, tracker, resolution, frames, args.threads,
+                              args.sets, folder)
+    print(f"# {machine_description()}, {args.threads} thread(s); --set {' '.join(args.sets)}")
+    keys = ["tracker", "resolution", "frame", "time_s", "junctions", "fitted",
+            "largest_angle_deviation_percent", "angles_degrees", "largest_volume_drift_percent",
+            "wall_s", "status"]
+    print(" | ".join(keys))
+    for r in rows:  # a broken cluster has dozens of junctions: the CSV keeps every angle
+        print(" | ".join(str(r.get(k, ""))[:60] for k in keys))
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, f"plateau_{args.label}.csv")
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=keys)
+        writer.writeheader()
+        writer.writerows(rows)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
