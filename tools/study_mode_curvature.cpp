@@ -226,6 +226,8 @@ int main(int argc, char** argv) {
   const nlohmann::json& shape = base["regions"][0]["shape"];
   const double radius = shape["radius"].get<double>();
   const double size = base["domain"]["size"][0].get<double>();
+  if (options.frames > 0 && options.cycles > 0)
+    usage("--cycles prepares a still drop; --frames runs the scene instead: give one of them");
   if (options.frames > 0) {
     for (int cells : options.diameters) {
       nlohmann::json doc = base;

@@ -8,6 +8,7 @@
 
 #include "core/regions/initial_interfaces.h"
 #include "core/scene/scene_error.h"
+#include "core/sim/sim_state.h"
 #include "core/sim/stage_plan.h"
 
 namespace bubblesim {
@@ -42,8 +43,9 @@ double estimate(const Scene& scene) {
     // default scene: 49k estimated, 19-23k in the run. Per particle its position and normal, the
     // substep's scratch (fitted normals and curvatures, neighbour bins with their sorted copy of
     // the positions, densities, flags) and one MLS fit with its
-    // neighbours' hull (about 200 B in 2D, 500 B in 3D: frame, coefficients, ~10-20 hull points);
-    // per box cell particle-to-grid's status, closest particle and flood-fill marks.
+    // neighbours' hull (about 200 B in 2D, 500 B in 3D: frame, coefficients, ~10-20 hull points)
+    // and the fit particle-to-grid hands to grid-to-particle (OwnFit); per box cell
+    // particle-to-grid's status, closest particle and flood-fill marks.
     if (scene.method.tracker == TrackerKind::kMlsls) {
       const int margin = 2 * static_cast<int>(std::ceil(band / grid.dx()));
       double shape = 1.0;
@@ -51,7 +53,8 @@ double estimate(const Scene& scene) {
       double surface = 0.0;
       for (int a = 0; a < D; ++a) surface += 2.0 * shape / std::max(1, hi[a] - lo[a] - margin);
       const double particles = 2.0 * surface * scene.method.particles_per_cell;
-      bytes += particles * (4.0 * D * 8 + 24 + (D == 2 ? 200 : 500)) + n * 6;
+      const double per_particle = 4.0 * D * 8 + 24 + (D == 2 ? 200 : 500) + sizeof(OwnFit<D>);
+      bytes += particles * per_particle + n * 6;
     }
   }
   return bytes;
