@@ -57,6 +57,7 @@ add_library(bubblesim_core STATIC
   regions/region_statistics.cpp
   particles/neighbour_grid.cpp
   sim/simulation.cpp
+  sim/region_loss.cpp
   sim/stage_plan.cpp
   sim/time_step_limits.cpp
   sim/memory_estimate.cpp)

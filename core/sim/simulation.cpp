@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/sim/region_loss.h"
+#include "core/sim/stage_plan.h"
 #include "core/sim/state_bytes.h"
 #include "core/sim/time_step_limits.h"
 
@@ -72,6 +74,36 @@ void Simulation<D>::checkFinite(const std::string& stage) const {
 }
 
 template <int D>
+std::vector<double> Simulation<D>::regionVolumes() const {
+  const InterfaceState<D>& in = state_.interfaces;
+  std::vector<double> volumes(in.phi.size(), 0.0);
+  for (std::size_t id = 1; id < in.phi.size(); ++id)
+    volumes[id] = enclosedVolume(in.phi[id], state_.grid);
+  return volumes;
+}
+
+template <int D>
+void Simulation<D>::checkRegionsKept(const std::string& stage) {
+  std::vector<double> volumes = regionVolumes();
+  // The topology stage's merges, bursts and removals are its events, each in the report.
+  const bool events_decide = stage == stageName(StageId::kTopology);
+  const RegionLoss lost =
+      events_decide ? RegionLoss{}
+                    : firstLostRegion(region_volumes_, volumes, std::pow(state_.grid.dx(), D), D);
+  region_volumes_ = std::move(volumes);
+  const InterfaceState<D>& in = state_.interfaces;
+  if (lost.region < 0) return;
+  std::ostringstream msg;
+  msg << "numerical failure in frame " << state_.frame + 1 << ", stage \"" << stage
+      << "\": region \"" << in.table[lost.region].name << "\" lost "
+      << static_cast<int>(std::lround(100.0 * (1.0 - lost.after / lost.before)))
+      << "% of its volume in one substep (" << lost.before << " -> " << lost.after
+      << ") with no topology event (t = " << state_.time
+      << " s); nothing of this frame was written";
+  throw NumericalError(msg.str());
+}
+
+template <int D>
 void Simulation<D>::requireSubstepAllowed(const FrameStats& stats, const TimeStepLimit& limit,
                                           double remaining) const {
   // The cap is reached, not predicted: a limit that is tight for a few substeps (a droplet's
@@ -89,11 +121,13 @@ void Simulation<D>::requireSubstepAllowed(const FrameStats& stats, const TimeSte
 
 template <int D>
 void Simulation<D>::runStage(Stage<D>& stage, double dt, FrameStats& stats) {
+  if (region_volumes_.empty()) region_volumes_ = regionVolumes();  // the run's first stage
   const auto t0 = std::chrono::steady_clock::now();
   stage.run(state_, dt);
   stats.stage_seconds[stage.name()] +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   checkFinite(stage.name());
+  checkRegionsKept(stage.name());
   for (const auto& [figure, value] : stage.diagnostics()) {
     const std::string key = stage.name() + "." + figure;
     auto it = stats.diagnostics.find(key);
@@ -275,6 +309,7 @@ std::vector<char> Simulation<D>::saveState() const {
 template <int D>
 void Simulation<D>::loadState(const std::vector<char>& bytes) {
   using namespace state_bytes;
+  region_volumes_.clear();  // the next stage starts from the restored volumes
   const char* p = bytes.data();
   const char* end = p + bytes.size();
   SimState<D>& s = state_;

@@ -1,6 +1,7 @@
 // \brief Simulation<D>: the step pipeline read top to bottom in advanceFrame(). Substeps by the
 // tightest stage limit (the binding one is logged), every stage timed, the state checked for
-// NaN/Inf after every stage so a blow-up is reported with its frame and stage.
+// NaN/Inf and for regions lost without a topology event after every stage, so a blow-up is
+// reported with its frame and stage.
 #pragma once
 
 #include <atomic>
@@ -66,10 +67,15 @@ class Simulation {
   // Runs one stage for dt: timed, its diagnostics kept, the state checked for NaN/Inf.
   void runStage(Stage<D>& stage, double dt, FrameStats& stats);
   void checkFinite(const std::string& stage) const;
+  // Throws NumericalError where a region lost most of its volume in `stage` without a topology
+  // event (core/sim/region_loss.h); after the topology stage only takes the new volumes.
+  void checkRegionsKept(const std::string& stage);
+  std::vector<double> regionVolumes() const;  // per region id, the ambient's left at 0
 
   const Scene& scene_;
   SimState<D> state_;
   std::vector<std::unique_ptr<Stage<D>>> stages_;
+  std::vector<double> region_volumes_;  // per region id after the last stage; empty before any
 };
 
 }  // namespace bubblesim

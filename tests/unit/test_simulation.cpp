@@ -6,7 +6,9 @@
 
 #include "apps/pipeline/initial_state.h"
 #include "core/scene/scene_parser.h"
+#include "core/sim/region_loss.h"
 #include "core/sim/simulation.h"
+#include "core/sim/stage_plan.h"
 #include "tests/unit/scene_fixtures.h"
 
 namespace bubblesim {
@@ -40,7 +42,57 @@ class BlowUpStage : public Stage<2> {
   }
 };
 
+// Empties region 1 (every stored cell far outside) on its first run, under a given name.
+class EmptyingStage : public Stage<2> {
+ public:
+  explicit EmptyingStage(std::string name) : name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  void run(SimState<2>& s, double) override {
+    RegionalLevelSet<2>& phi = s.interfaces.phi[1];
+    for (std::size_t n = 0; n < phi.storedCells(); ++n) phi.setStored(n, 1e9f);
+  }
+
+ private:
+  std::string name_;
+};
+
 }  // namespace
+
+TEST(TestSimulation, ARegionLostWithoutATopologyEventIsReportedWithFrameAndStage) {
+  const Scene scene = parseScene(testing::bubbleScene2D(), "t");  // a circle of 6.4 cells
+  Simulation<2> sim(scene, makeInitialState<2>(scene));
+  sim.addStage(std::make_unique<EmptyingStage>("particle_to_grid"));
+  try {
+    sim.advanceFrame();
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("frame 1, stage \"particle_to_grid\""), std::string::npos) << what;
+    EXPECT_NE(what.find("region \"bubble\" lost 100%"), std::string::npos) << what;
+  }
+}
+
+TEST(TestSimulation, TheTopologyStageMayRemoveARegion) {
+  const Scene scene = parseScene(testing::bubbleScene2D(), "t");
+  Simulation<2> sim(scene, makeInitialState<2>(scene));
+  sim.addStage(std::make_unique<EmptyingStage>(stageName(StageId::kTopology)));
+  EXPECT_NO_THROW(sim.advanceFrame());
+}
+
+TEST(TestSimulation, OnlyRegionsWiderThanTheBandAreCheckedForLoss) {
+  const double cell = 0.01 * 0.01;
+  const double checked = 64 * cell;  // kCheckedRegionCells^2 cells
+  // Region 1 loses 51%: reported; 49%: not.
+  EXPECT_EQ(firstLostRegion({1.0, checked}, {1.0, 0.49 * checked}, cell, 2).region, 1);
+  EXPECT_EQ(firstLostRegion({1.0, checked}, {1.0, 0.51 * checked}, cell, 2).region, -1);
+  // Under 64 cells, or the ambient, or a region new after the stage: not compared.
+  EXPECT_EQ(firstLostRegion({1.0, 0.99 * checked}, {1.0, 0.0}, cell, 2).region, -1);
+  EXPECT_EQ(firstLostRegion({1.0}, {0.0, 0.0}, cell, 2).region, -1);
+  EXPECT_EQ(firstLostRegion({1.0, checked}, {1.0, checked, 0.0}, cell, 2).region, -1);
+  // In 3D a region needs 512 cells.
+  EXPECT_EQ(firstLostRegion({1.0, 511 * cell}, {1.0, 0.0}, cell, 3).region, -1);
+  EXPECT_EQ(firstLostRegion({1.0, 512 * cell}, {1.0, 0.0}, cell, 3).region, 1);
+}
 
 TEST(TestSimulation, WithoutStagesAFrameIsOneSubstep) {
   const Scene scene = parseScene(testing::bubbleScene2D(), "t");
