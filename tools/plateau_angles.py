@@ -16,8 +16,13 @@ film's zero crossings between 1.5 cells and --radius cells from the junction, in
 frame, and the junction itself is refined to the point closest to the three fitted films (a
 tangent taken from a chord at a fixed distance is off by tens of degrees on curved films).
 
-2D frames only (one voxel layer); the 3D dihedral angles along Plateau borders are not measured
-here yet. Which regions are gas comes from the output folder's scene.resolved.json (phases'
+In 3D the same is done along the Plateau borders (where three films meet along a line): about
+every 4 cells along a border, the border's direction is the one most nearly in the three films'
+planes, and the films' points within 1.5 cells of the plane normal to it there give the dihedral
+angles as in 2D. Border points with another region within --radius cells (where the border
+ends at the liquid or at a fourth bubble) are left out: their films are cut short there. The
+109.47 degrees between borders where four meet are not measured yet. Which
+regions are gas comes from the output folder's scene.resolved.json (phases'
 kind); --gas overrides it.
 """
 import argparse
@@ -35,25 +40,26 @@ except ImportError:  # Debian's python3-openvdb
 
 
 def read_level_sets(path):
-    """The frame's per-region level sets as dense 2D arrays on one common index box.
-    Returns ({region name: array}, index origin (i, j, k), the grids' transform,
-    {name: phase name})."""
+    """The frame's per-region level sets as dense arrays (2D: one voxel layer, as (i, j); 3D:
+    (i, j, k)) on one common index box. Returns ({region name: array}, index origin (i, j, k),
+    the grids' transform, {name: phase name})."""
     grids, _ = vdb.readAll(path)
     regions = [g for g in grids if g.name != "surface" and g.gridClass == vdb.GridClass.LEVEL_SET]
     if not regions:
         raise SystemExit(f"{path}: no per-region level sets (set output.grids.regions)")
     lo = np.min([g.evalActiveVoxelBoundingBox()[0] for g in regions], axis=0) - 2
     hi = np.max([g.evalActiveVoxelBoundingBox()[1] for g in regions], axis=0) + 2
-    if lo[2] + 2 != hi[2] - 2:
-        raise SystemExit(f"{path}: a 3D frame; this script measures 2D frames only")
-    shape = (hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, 1)
+    flat = lo[2] + 2 == hi[2] - 2  # a 2D frame: one layer of voxels
+    if flat:
+        lo[2] = hi[2] = lo[2] + 2
+    shape = tuple(int(h - l + 1) for l, h in zip(lo, hi))
     phis, phases = {}, {}
     for g in regions:
         a = np.empty(shape, dtype=np.float32)
-        g.copyToArray(a, ijk=(int(lo[0]), int(lo[1]), int(lo[2] + 2)))
-        phis[g.name] = a[:, :, 0].astype(np.float64)
+        g.copyToArray(a, ijk=tuple(int(v) for v in lo))
+        phis[g.name] = (a[:, :, 0] if flat else a).astype(np.float64)
         phases[g.name] = g.metadata["phase"] if "phase" in g.metadata else ""
-    return phis, (int(lo[0]), int(lo[1]), int(lo[2] + 2)), regions[0].transform, phases
+    return phis, tuple(int(v) for v in lo), regions[0].transform, phases
 
 
 def gas_regions(frame_path, phis, phases, given):
@@ -74,21 +80,28 @@ def owners(phis, names):
     return np.argmin(stack, axis=0), stack
 
 
-def find_junctions(owner, gas_ids):
-    """Groups of 2x2 cells owned by three distinct gas regions and nothing else: one entry
-    (centre in index units, the three region indices) per connected group."""
-    corners = np.stack([owner[:-1, :-1], owner[1:, :-1], owner[:-1, 1:], owner[1:, 1:]])
+def find_junctions(owner, gas_ids, spacing=4.0):
+    """Blocks of 2^D cells owned by three distinct gas regions and nothing else: in 2D the
+    junctions, in 3D points along the Plateau borders. One entry (centre in index units, the
+    three region indices) per group of such blocks within `spacing` cells of its first one."""
+    d = owner.ndim
+    corners = []
+    for corner in np.ndindex(*([2] * d)):
+        corners.append(owner[tuple(slice(c, owner.shape[a] - 1 + c) for a, c in enumerate(corner))])
+    corners = np.stack(corners)
+    ordered = np.sort(corners, axis=0)
+    distinct = 1 + (ordered[1:] != ordered[:-1]).sum(axis=0)  # owners per block
     found = {}
-    for i, j in zip(*np.nonzero(np.ones(corners.shape[1:], dtype=bool))):
-        ids = set(corners[:, i, j].tolist())
-        if len(ids) == 3 and ids <= gas_ids:
-            found.setdefault(tuple(sorted(ids)), []).append((i + 1.0, j + 1.0))
+    for block in zip(*np.nonzero(distinct == 3)):
+        ids = set(corners[(slice(None),) + block].tolist())
+        if ids <= gas_ids:
+            found.setdefault(tuple(sorted(ids)), []).append(np.array(block, dtype=float) + 0.5)
     junctions = []
     for ids, points in found.items():
         points = np.array(points)
-        # Split far-apart groups of one triple (two junctions of the same three regions).
+        # Separate groups of one triple (two junctions, or points along a border).
         while len(points):
-            near = np.linalg.norm(points - points[0], axis=1) < 4.0
+            near = np.linalg.norm(points - points[0], axis=1) < spacing
             junctions.append((points[near].mean(axis=0), ids))
             points = points[~near]
     return junctions
@@ -99,19 +112,19 @@ def film_points(stack, owner, a, b):
     a and b, in index units of the cell centres (cell (i, j) at (i, j))."""
     d = (stack[a] - stack[b]) / 2
     points = []
-    for axis in (0, 1):
-        lo = [slice(None), slice(None)]
-        hi = [slice(None), slice(None)]
+    for axis in range(owner.ndim):
+        lo = [slice(None)] * owner.ndim
+        hi = [slice(None)] * owner.ndim
         lo[axis], hi[axis] = slice(None, -1), slice(1, None)
         o0, o1 = owner[tuple(lo)], owner[tuple(hi)]
         d0, d1 = d[tuple(lo)], d[tuple(hi)]
         edge = ((o0 == a) & (o1 == b)) | ((o0 == b) & (o1 == a))
-        for i, j in zip(*np.nonzero(edge & (d0 * d1 <= 0) & (d0 != d1))):
-            t = d0[i, j] / (d0[i, j] - d1[i, j])
-            p = np.array([i, j], dtype=float)
+        for cell in zip(*np.nonzero(edge & (d0 * d1 <= 0) & (d0 != d1))):
+            t = d0[cell] / (d0[cell] - d1[cell])
+            p = np.array(cell, dtype=float)
             p[axis] += t
             points.append(p)
-    return np.array(points).reshape(-1, 2)
+    return np.array(points).reshape(-1, owner.ndim)
 
 
 def fit_film(points, centre, radius):
@@ -149,15 +162,13 @@ def fit_film(points, centre, radius):
     return closest
 
 
-def junction_angles(stack, owner, centre, ids, radius):
-    """The three angles (degrees) between the films of one junction, and its refined centre."""
-    pairs = [(ids[0], ids[1]), (ids[1], ids[2]), (ids[0], ids[2])]
-    films = [film_points(stack, owner, a, b) for a, b in pairs]
+def junction_angles(films, centre, radius):
+    """The three angles (degrees) between three films (2D point sets) that meet near `centre`,
+    and the refined centre: the point closest to the three fitted films' tangent lines."""
     for _ in range(5):
         fits = [fit_film(p, centre, radius) for p in films]
         if any(f is None for f in fits):
             return None, centre
-        # The point closest to the three films' tangent lines.
         lines = [f(centre) for f in fits]
         m, rhs = np.zeros((2, 2)), np.zeros(2)
         for point, tangent in lines:
@@ -178,7 +189,43 @@ def junction_angles(stack, owner, centre, ids, radius):
     return [math.degrees(g) for g in gaps], centre
 
 
+def border_slice(films, centre, radius):
+    """A Plateau border (3D): its direction near `centre` (the direction most nearly in all three
+    films' planes, each plane from the film's points within `radius`), and the films' points
+    within 1.5 cells of the plane through `centre` normal to it, in 2D coordinates of that plane
+    with `centre` at the origin. None where a film has too few points near."""
+    normals = []
+    for p in films:
+        near = p[np.linalg.norm(p - centre, axis=1) <= radius]
+        if len(near) < 6:
+            return None
+        normals.append(np.linalg.svd(near - near.mean(axis=0))[2][2])
+    direction = np.linalg.svd(np.array(normals))[2][2]
+    e1 = np.cross(direction, [1.0, 0.0, 0.0] if abs(direction[0]) < 0.9 else [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(direction, e1)
+    sliced = []
+    for p in films:
+        q = p - centre
+        q = q[np.abs(q @ direction) <= 1.5]
+        sliced.append(np.stack([q @ e1, q @ e2], axis=1))
+    return sliced, e1, e2
+
+
+def only_these_near(owner, centre, ids, radius):
+    """Whether every cell within `radius` cells of `centre` is owned by one of `ids`."""
+    lo = np.maximum(np.floor(centre - radius).astype(int), 0)
+    hi = np.minimum(np.ceil(centre + radius).astype(int) + 1, owner.shape)
+    box = owner[tuple(slice(a, b) for a, b in zip(lo, hi))]
+    grid = np.stack(np.meshgrid(*[np.arange(a, b) for a, b in zip(lo, hi)], indexing="ij"), -1)
+    near = np.linalg.norm(grid - centre, axis=-1) <= radius
+    return bool(np.isin(box[near], list(ids)).all())
+
+
 def measure(path, given_gas=None, radius=6.0):
+    """Each junction (2D) or Plateau border point (3D, about every 4 cells along the border) of
+    three gas regions: the regions, the position in world units and the three angles (degrees;
+    dihedral angles in 3D), None where the films could not be fitted."""
     phis, origin, transform, phases = read_level_sets(path)
     names = list(phis)
     gas = gas_regions(path, phis, phases, given_gas)
@@ -186,9 +233,20 @@ def measure(path, given_gas=None, radius=6.0):
     gas_ids = {names.index(n) for n in gas}
     rows = []
     for centre, ids in find_junctions(owner, gas_ids):
-        angles, where = junction_angles(stack, owner, centre, ids, radius)
-        index = (origin[0] + where[0], origin[1] + where[1], origin[2])
-        world = list(transform.indexToWorld(index))[:2]
+        pairs = [(ids[0], ids[1]), (ids[1], ids[2]), (ids[0], ids[2])]
+        films = [film_points(stack, owner, a, b) for a, b in pairs]
+        if owner.ndim == 2:
+            angles, where = junction_angles(films, centre, radius)
+        elif not only_these_near(owner, centre, ids, radius):
+            continue  # near the border's end (the liquid, a fourth bubble): its films cut short
+        else:
+            sliced = border_slice(films, centre, radius)
+            angles, where = None, centre
+            if sliced:
+                angles, at = junction_angles(sliced[0], np.zeros(2), radius)
+                where = centre + at[0] * sliced[1] + at[1] * sliced[2]
+        index = [origin[a] + (where[a] if a < owner.ndim else 0.0) for a in range(3)]
+        world = list(transform.indexToWorld(tuple(index)))[:owner.ndim]
         rows.append({"regions": [names[i] for i in ids], "position": world,
                      "angles_degrees": angles})
     return rows
@@ -208,17 +266,19 @@ def main():
     for path in args.frames:
         rows = measure(path, args.gas, args.radius)
         everything[path] = rows
-        print(f"{path}: {len(rows)} junction(s) of three gas regions")
+        three_d = bool(rows) and len(rows[0]["position"]) == 3
+        what = "points along Plateau borders" if three_d else "junction(s)"
+        print(f"{path}: {len(rows)} {what} of three gas regions")
         for r in rows:
+            where = ", ".join(f"{x:.4f}" for x in r["position"])
             if r["angles_degrees"] is None:
-                print(f"  {'/'.join(r['regions'])} at ({r['position'][0]:.4f}, "
-                      f"{r['position'][1]:.4f}): too few film points to fit")
+                print(f"  {'/'.join(r['regions'])} at ({where}): too few film points to fit")
                 continue
             off = max(abs(a / 120 - 1) for a in r["angles_degrees"])
             worst = max(worst, off)
             angles = ", ".join(f"{a:.1f}" for a in r["angles_degrees"])
-            print(f"  {'/'.join(r['regions'])} at ({r['position'][0]:.4f}, "
-                  f"{r['position'][1]:.4f}): {angles} degrees (largest {100 * off:.1f}% off 120)")
+            print(f"  {'/'.join(r['regions'])} at ({where}): {angles} degrees "
+                  f"(largest {100 * off:.1f}% off 120)")
     print(f"largest deviation from 120 degrees: {100 * worst:.2f}%")
     if args.json:
         with open(args.json, "w") as f:

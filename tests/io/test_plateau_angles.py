@@ -2,7 +2,8 @@
 """tools/plateau_angles.py (issue #17) measures the angles at which three films meet from the
 level sets of a frame: on frames written with OpenVDB here, three regions whose films leave a
 junction at known angles (straight, and curved along Archimedean spirals, whose tangent at the
-junction is known) within a liquid, it finds the one junction and its angles to 0.5 degrees;
+junction is known) within a liquid, it finds the one junction and its angles to 0.5 degrees, and
+in 3D the dihedral angles along a tilted straight border to 0.5 degrees;
 and on the paper's dry four-bubble cluster (configs/paper/four_bubbles_2d.json, at 48^2 for two
 frames) it finds the cluster's two junctions of three bubbles.
 
@@ -32,19 +33,35 @@ N = 128
 DX = 1.0 / N
 
 
-def write_frame(path, phis):
+def write_frame(path, phis, dx=DX):
     """The level sets as bubblesim writes them: cell (i, j) centred at ((i, j) + 0.5) dx."""
     grids = []
     for name, (phi, phase) in phis.items():
-        g = vdb.FloatGrid(3 * DX)
-        g.copyFromArray(phi[:, :, None].astype(np.float32))
+        g = vdb.FloatGrid(3 * dx)
+        g.copyFromArray((phi[:, :, None] if phi.ndim == 2 else phi).astype(np.float32))
         g.name = name
         g.gridClass = vdb.GridClass.LEVEL_SET
         g.transform = vdb.createLinearTransform(
-            [[DX, 0, 0, 0], [0, DX, 0, 0], [0, 0, DX, 0], [DX / 2, DX / 2, DX / 2, 1]])
+            [[dx, 0, 0, 0], [0, dx, 0, 0], [0, 0, dx, 0], [dx / 2, dx / 2, dx / 2, 1]])
         g["phase"] = phase
         grids.append(g)
     vdb.write(path, grids=grids)
+
+
+def sector_level_sets(x, y, headings_deg, warp):
+    """Level sets of three sectors around the origin of the plane coordinates (x, y)."""
+    r = np.hypot(x, y)
+    psi = np.arctan2(y, x) + warp * r
+    edges = [math.radians(h) for h in headings_deg]
+    phis = []
+    for k in range(3):
+        lo, width = edges[k], (edges[(k + 1) % 3] - edges[k]) % (2 * math.pi)
+        into = (psi - lo) % (2 * math.pi)
+        inside = into < width
+        delta = np.where(inside, -np.minimum(into, width - into),
+                         np.minimum(into - width, 2 * math.pi - into))
+        phis.append(r * np.sin(np.clip(delta, -math.pi / 2, math.pi / 2)))
+    return phis
 
 
 def sectors(centre, headings_deg, warp, liquid_radius):
@@ -56,19 +73,28 @@ def sectors(centre, headings_deg, warp, liquid_radius):
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
     x, y = (i + 0.5) * DX - centre[0], (j + 0.5) * DX - centre[1]
     r = np.hypot(x, y)
-    psi = np.arctan2(y, x) + warp * r
-    edges = [math.radians(h) for h in headings_deg]
-    phis = {}
-    for k in range(3):
-        lo, width = edges[k], (edges[(k + 1) % 3] - edges[k]) % (2 * math.pi)
-        into = (psi - lo) % (2 * math.pi)
-        inside = into < width
-        delta = np.where(inside, -np.minimum(into, width - into),
-                         np.minimum(into - width, 2 * math.pi - into))
-        phi = r * np.sin(np.clip(delta, -math.pi / 2, math.pi / 2))
-        phis[f"bubble_{k}"] = (np.maximum(phi, r - liquid_radius), "air")
+    phis = {f"bubble_{k}": (np.maximum(phi, r - liquid_radius), "air")
+            for k, phi in enumerate(sector_level_sets(x, y, headings_deg, warp))}
     phis["liquid"] = (liquid_radius - r, "water")
     return phis
+
+
+def border_3d(n, centre, direction, headings_deg, liquid_radius):
+    """Three 3D regions meeting along a straight border through `centre` along `direction`:
+    in every plane normal to it, the sectors above (dihedral angles = the sectors' angles),
+    inside a liquid ball of `liquid_radius`, on an n^3 grid of the unit box."""
+    dx = 1.0 / n
+    t = np.array(direction, dtype=float) / np.linalg.norm(direction)
+    e1 = np.cross(t, [1.0, 0.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(t, e1)
+    cells = np.stack(np.meshgrid(*[np.arange(n)] * 3, indexing="ij"), axis=-1)
+    x = (cells + 0.5) * dx - np.array(centre)
+    r = np.linalg.norm(x, axis=-1)
+    phis = {f"bubble_{k}": (np.maximum(phi, r - liquid_radius), "air")
+            for k, phi in enumerate(sector_level_sets(x @ e1, x @ e2, headings_deg, 0.0))}
+    phis["liquid"] = (liquid_radius - r, "water")
+    return phis, dx
 
 
 class TestPlateauAngles(unittest.TestCase):
@@ -96,6 +122,20 @@ class TestPlateauAngles(unittest.TestCase):
         # chord at 6 cells would be off by about 8 degrees.
         self.check([80, 200, 330], 3.0)
         self.check([95, 230, 335], -3.0)
+
+    def test_a_tilted_plateau_border_gives_its_dihedral_angles(self):
+        headings = [90, 215, 330]
+        phis, dx = border_3d(48, (0.503, 0.497, 0.51), (0.2, 0.3, 0.93), headings, 0.36)
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "frame.0001.vdb")
+            write_frame(path, phis, dx)
+            rows = plateau_angles.measure(path, "bubble_0,bubble_1,bubble_2")
+        fitted = [r for r in rows if r["angles_degrees"]]
+        self.assertGreaterEqual(len(fitted), 5, rows)  # 35 cells long, 6 cells at each end left out
+        expected = sorted((headings[(k + 1) % 3] - headings[k]) % 360 for k in range(3))
+        for r in fitted:
+            for e, g in zip(expected, sorted(r["angles_degrees"])):
+                self.assertAlmostEqual(g, e, delta=0.5, msg=f"{r} against {expected}")
 
     def test_a_junction_that_the_liquid_touches_is_not_counted(self):
         with tempfile.TemporaryDirectory() as folder:
