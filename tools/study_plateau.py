@@ -4,12 +4,13 @@ bubbles' volumes over time, per tracker.
 
 Usage: tools/study_plateau.py path/to/bubblesim [--trackers mlsls,levelset]
            [--resolutions 128] [--frames 6,12,24] [--threads 2] [--set /ptr=value ...]
-           [--label NAME] [--out docs/validation]
+           [--variant 'NAME:/ptr=value;/ptr=value' ...] [--label NAME] [--out docs/validation]
 
 For each tracker and resolution it runs configs/paper/four_bubbles_2d.json and, at each frame
 asked, measures the angles at the junctions of three bubbles with tools/plateau_angles.py (their
 largest deviation from 120 degrees) and each bubble's volume against its first frame's (from
-report.json). Writes plateau_<label>.csv beside printing a table.
+report.json). Each --variant adds its --set edits to the runs under its name (the runs without
+them are the variant "base"). Writes plateau_<label>.csv beside printing a table.
 """
 import argparse
 import csv
@@ -26,8 +27,8 @@ from study_common import machine_description, timed_run  # noqa: E402
 SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "four_bubbles_2d.json")
 
 
-def study(binary, tracker, resolution, frames, threads, sets, folder):
-    out = os.path.join(folder, f"{tracker}_{resolution}")
+def study(binary, tracker, resolution, frames, threads, sets, folder, variant="base"):
+    out = os.path.join(folder, f"{variant}_{tracker}_{resolution}")
     command = [binary, "run", SCENE, "--out", out, "--threads", str(threads),
                "--frames", f"1-{max(frames)}", "--set", f'/method/tracker="{tracker}"',
                "--set", f"/domain/resolution=[{resolution},{resolution}]"]
@@ -36,9 +37,12 @@ def study(binary, tracker, resolution, frames, threads, sets, folder):
     failure, wall = timed_run(command, 3600)
     rows = []
     if failure:
-        return [{"tracker": tracker, "resolution": resolution, "frame": "", "status": failure}]
+        return [{"variant": variant, "tracker": tracker, "resolution": resolution, "frame": "",
+                 "status": failure}]
     with open(os.path.join(out, "report.json")) as f:
         report = json.load(f)
+    with open(os.path.join(out, "scene.resolved.json")) as f:  # a variant may set it
+        resolution = json.load(f)["domain"]["resolution"][0]
     first = {r["name"]: r["volume"] for r in report["frames"][0]["regions"] if r["id"] != 0}
     for frame in frames:
         entry = report["frames"][frame - 1]
@@ -48,7 +52,7 @@ def study(binary, tracker, resolution, frames, threads, sets, folder):
         angles = [a for j in junctions if j["angles_degrees"] for a in j["angles_degrees"]]
         fitted = sum(1 for j in junctions if j["angles_degrees"])
         rows.append({
-            "tracker": tracker, "resolution": resolution, "frame": frame,
+            "variant": variant, "tracker": tracker, "resolution": resolution, "frame": frame,
             "time_s": entry.get("time", frame / 24), "junctions": len(junctions),
             "fitted": fitted,
             "largest_angle_deviation_percent": (
@@ -67,19 +71,26 @@ def main():
     parser.add_argument("--frames", default="6,12,24")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--set", action="append", default=[], dest="sets")
+    parser.add_argument("--variant", action="append", default=[], dest="variants",
+                        help="NAME:/ptr=value;/ptr=value (repeatable): runs with these edits too")
     parser.add_argument("--label", default="study")
     parser.add_argument("--out", default=os.path.join(os.path.dirname(HERE), "docs",
                                                       "validation"))
     args = parser.parse_args()
     frames = [int(f) for f in args.frames.split(",")]
+    variants = [("base", [])]
+    for v in args.variants:
+        name, _, edits = v.partition(":")
+        variants.append((name, [e for e in edits.split(";") if e]))
     rows = []
     with tempfile.TemporaryDirectory() as folder:
-        for tracker in args.trackers.split(","):
-            for resolution in (int(r) for r in args.resolutions.split(",")):
-                rows += study(args.binary, tracker, resolution, frames, args.threads,
-                              args.sets, folder)
+        for name, edits in variants:
+            for tracker in args.trackers.split(","):
+                for resolution in (int(r) for r in args.resolutions.split(",")):
+                    rows += study(args.binary, tracker, resolution, frames, args.threads,
+                                  args.sets + edits, folder, name)
     print(f"# {machine_description()}, {args.threads} thread(s); --set {' '.join(args.sets)}")
-    keys = ["tracker", "resolution", "frame", "time_s", "junctions", "fitted",
+    keys = ["variant", "tracker", "resolution", "frame", "time_s", "junctions", "fitted",
             "largest_angle_deviation_percent", "angles_degrees", "largest_volume_drift_percent",
             "wall_s", "status"]
     print(" | ".join(keys))
