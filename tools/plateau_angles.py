@@ -3,6 +3,7 @@
 
 Usage: tools/plateau_angles.py FRAME.vdb [FRAME.vdb ...] [--gas a,b,...] [--radius R]
                               [--json OUT.json]
+Exit status 1 when no junction could be fitted in any frame.
 
 A film is where two gas regions meet: the zero level of (phi_a - phi_b) / 2 between the cells
 that a and b own. A junction is where three gas regions own the cells around one point; there
@@ -64,7 +65,11 @@ def read_level_sets(path):
 
 def gas_regions(frame_path, phis, phases, given):
     if given:
-        return [n for n in given.split(",") if n in phis]
+        unknown = [n for n in given.split(",") if n not in phis]
+        if unknown:
+            raise SystemExit(f"{frame_path}: no level set named {', '.join(unknown)} (the frame "
+                             f"holds {', '.join(phis)})")
+        return given.split(",")
     scene_path = os.path.join(os.path.dirname(os.path.abspath(frame_path)), "scene.resolved.json")
     if not os.path.isfile(scene_path):
         raise SystemExit(f"{frame_path}: no scene.resolved.json beside it; name the gas regions "
@@ -262,7 +267,7 @@ def main():
     parser.add_argument("--json", help="write the junctions of every frame to this file")
     args = parser.parse_args()
     everything = {}
-    worst = 0.0
+    worst, fitted = 0.0, 0
     for path in args.frames:
         rows = measure(path, args.gas, args.radius)
         everything[path] = rows
@@ -274,15 +279,19 @@ def main():
             if r["angles_degrees"] is None:
                 print(f"  {'/'.join(r['regions'])} at ({where}): too few film points to fit")
                 continue
+            fitted += 1
             off = max(abs(a / 120 - 1) for a in r["angles_degrees"])
             worst = max(worst, off)
             angles = ", ".join(f"{a:.1f}" for a in r["angles_degrees"])
             print(f"  {'/'.join(r['regions'])} at ({where}): {angles} degrees "
                   f"(largest {100 * off:.1f}% off 120)")
-    print(f"largest deviation from 120 degrees: {100 * worst:.2f}%")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(everything, f, indent=1)
+    if fitted == 0:
+        print("no junction of three gas regions could be fitted")
+        return 1
+    print(f"largest deviation from 120 degrees over {fitted} fitted: {100 * worst:.2f}%")
     return 0
 
 

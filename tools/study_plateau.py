@@ -8,8 +8,9 @@ Usage: tools/study_plateau.py path/to/bubblesim [--trackers mlsls,levelset]
 
 For each tracker and resolution it runs configs/paper/four_bubbles_2d.json and, at each frame
 asked, measures the angles at the junctions of three bubbles with tools/plateau_angles.py (their
-largest deviation from 120 degrees) and each bubble's volume against its first frame's (from
-report.json). Each --variant adds its --set edits to the runs under its name (the runs without
+largest deviation from 120 degrees) and each bubble's volume, with the regions split from it,
+against its first frame's (from report.json). A run that fails is measured on the frames it
+wrote, and its failure is a row of its own. Each --variant adds its --set edits to the runs under its name (the runs without
 them are the variant "base"). Writes plateau_<label>.csv beside printing a table.
 """
 import argparse
@@ -22,7 +23,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import plateau_angles  # noqa: E402
-from study_common import machine_description, timed_run  # noqa: E402
+from study_common import family_volumes, machine_description, timed_run  # noqa: E402
 
 SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "four_bubbles_2d.json")
 
@@ -36,30 +37,35 @@ def study(binary, tracker, resolution, frames, threads, sets, folder, variant="b
         command += ["--set", s]
     failure, wall = timed_run(command, 3600)
     rows = []
-    if failure:
-        return [{"variant": variant, "tracker": tracker, "resolution": resolution, "frame": "",
-                 "status": failure}]
-    with open(os.path.join(out, "report.json")) as f:
-        report = json.load(f)
-    with open(os.path.join(out, "scene.resolved.json")) as f:  # a variant may set it
-        resolution = json.load(f)["domain"]["resolution"][0]
-    first = {r["name"]: r["volume"] for r in report["frames"][0]["regions"] if r["id"] != 0}
-    for frame in frames:
-        entry = report["frames"][frame - 1]
-        volumes = {r["name"]: r["volume"] for r in entry["regions"]}
+    try:
+        with open(os.path.join(out, "report.json")) as f:
+            report = json.load(f)
+        with open(os.path.join(out, "scene.resolved.json")) as f:  # a variant may set it
+            resolution = json.load(f)["domain"]["resolution"][0]
+    except (OSError, ValueError, KeyError):
+        report = {"frames": []}
+    written = {f["frame"]: f for f in report["frames"]}
+    def bubbles(entry):  # each bubble with the regions split from it; the ambient left out
+        return family_volumes([r for r in entry["regions"] if r["id"] != 0], report)
+    first = bubbles(report["frames"][0]) if written else {}
+    for frame in (f for f in frames if f in written):  # a failed run: the frames before it
+        entry = written[frame]
+        volumes = bubbles(entry)
         drift = max(abs(volumes.get(n, 0.0) / v - 1) for n, v in first.items())
         junctions = plateau_angles.measure(os.path.join(out, f"four_bubbles.{frame:04d}.vdb"))
         angles = [a for j in junctions if j["angles_degrees"] for a in j["angles_degrees"]]
         fitted = sum(1 for j in junctions if j["angles_degrees"])
         rows.append({
             "variant": variant, "tracker": tracker, "resolution": resolution, "frame": frame,
-            "time_s": entry.get("time", frame / 24), "junctions": len(junctions),
-            "fitted": fitted,
+            "time_s": entry["time"], "junctions": len(junctions), "fitted": fitted,
             "largest_angle_deviation_percent": (
                 round(100 * max(abs(a / 120 - 1) for a in angles), 2) if angles else ""),
             "angles_degrees": " ".join(f"{a:.1f}" for a in angles),
             "largest_volume_drift_percent": round(100 * drift, 3),
             "wall_s": round(wall, 1), "status": "ok"})
+    if failure:
+        rows.append({"variant": variant, "tracker": tracker, "resolution": resolution,
+                     "frame": "", "wall_s": round(wall, 1), "status": failure})
     return rows
 
 

@@ -8,22 +8,28 @@
 
 namespace bubblesim {
 
-// Regions of at least kCheckedRegionCells^D cells are checked (a disc or ball of radius 4.5 to
-// 5 cells, wider than the band): no substep can empty such an interior, while smaller pieces may
-// fade below the grid's resolution.
+// A region is checked when it has an interior deeper than the band (a cell with φ_i = −band, so
+// farther than r_CP from its interface, which moves at most the CFL bound in a substep) and at
+// least kCheckedRegionCells^D cells of volume: no stage can empty it. Thin sheets, filaments and
+// small pieces may fade below the grid's resolution and are not checked.
 constexpr double kCheckedRegionCells = 8.0;
 // The share of its volume a checked region may lose within one stage.
 constexpr double kLargestStageLoss = 0.5;
+
+struct RegionSize {
+  double volume = 0.0;
+  bool deep = false;  // a cell of the region lies deeper than the band
+};
 
 struct RegionLoss {
   int region = -1;  // -1: none
   double before = 0.0, after = 0.0;
 };
 
-// The first region id ≥ 1 (the ambient is not checked) whose volume went from `before` (at
-// least kCheckedRegionCells^D cells of `cell_volume`) to under (1 − kLargestStageLoss) of it.
-// Regions new in `after` (a split) are not compared.
-RegionLoss firstLostRegion(const std::vector<double>& before, const std::vector<double>& after,
-                           double cell_volume, int dimension);
+// The first region id ≥ 1 (the ambient is not checked), checked in `before`, whose volume fell
+// under (1 − kLargestStageLoss) of it in `after`. Regions new in `after` (a split) are not
+// compared.
+RegionLoss firstLostRegion(const std::vector<RegionSize>& before,
+                           const std::vector<RegionSize>& after, double cell_volume, int dimension);
 
 }  // namespace bubblesim

@@ -74,30 +74,34 @@ void Simulation<D>::checkFinite(const std::string& stage) const {
 }
 
 template <int D>
-std::vector<double> Simulation<D>::regionVolumes() const {
+std::vector<RegionSize> Simulation<D>::regionSizes() const {
   const InterfaceState<D>& in = state_.interfaces;
-  std::vector<double> volumes(in.phi.size(), 0.0);
-  for (std::size_t id = 1; id < in.phi.size(); ++id)
-    volumes[id] = enclosedVolume(in.phi[id], state_.grid);
-  return volumes;
+  std::vector<RegionSize> sizes(in.phi.size());
+  for (std::size_t id = 1; id < in.phi.size(); ++id) {
+    const RegionalLevelSet<D>& phi = in.phi[id];
+    sizes[id].volume = enclosedVolume(phi, state_.grid);
+    sizes[id].deep = std::any_of(phi.data(), phi.data() + phi.storedCells(),
+                                 [&](float v) { return v <= -phi.band(); });
+  }
+  return sizes;
 }
 
 template <int D>
 void Simulation<D>::checkRegionsKept(const std::string& stage) {
-  std::vector<double> volumes = regionVolumes();
+  std::vector<RegionSize> sizes = regionSizes();
   // The topology stage's merges, bursts and removals are its events, each in the report.
   const bool events_decide = stage == stageName(StageId::kTopology);
   const RegionLoss lost =
       events_decide ? RegionLoss{}
-                    : firstLostRegion(region_volumes_, volumes, std::pow(state_.grid.dx(), D), D);
-  region_volumes_ = std::move(volumes);
+                    : firstLostRegion(region_sizes_, sizes, std::pow(state_.grid.dx(), D), D);
+  region_sizes_ = std::move(sizes);
   const InterfaceState<D>& in = state_.interfaces;
   if (lost.region < 0) return;
   std::ostringstream msg;
   msg << "numerical failure in frame " << state_.frame + 1 << ", stage \"" << stage
       << "\": region \"" << in.table[lost.region].name << "\" lost "
       << static_cast<int>(std::lround(100.0 * (1.0 - lost.after / lost.before)))
-      << "% of its volume in one substep (" << lost.before << " -> " << lost.after
+      << "% of its volume in this stage (" << lost.before << " -> " << lost.after
       << ") with no topology event (t = " << state_.time
       << " s); nothing of this frame was written";
   throw NumericalError(msg.str());
@@ -121,7 +125,7 @@ void Simulation<D>::requireSubstepAllowed(const FrameStats& stats, const TimeSte
 
 template <int D>
 void Simulation<D>::runStage(Stage<D>& stage, double dt, FrameStats& stats) {
-  if (region_volumes_.empty()) region_volumes_ = regionVolumes();  // the run's first stage
+  if (region_sizes_.empty()) region_sizes_ = regionSizes();  // the run's first stage
   const auto t0 = std::chrono::steady_clock::now();
   stage.run(state_, dt);
   stats.stage_seconds[stage.name()] +=
@@ -309,7 +313,7 @@ std::vector<char> Simulation<D>::saveState() const {
 template <int D>
 void Simulation<D>::loadState(const std::vector<char>& bytes) {
   using namespace state_bytes;
-  region_volumes_.clear();  // the next stage starts from the restored volumes
+  region_sizes_.clear();  // the next stage starts from the restored regions
   const char* p = bytes.data();
   const char* end = p + bytes.size();
   SimState<D>& s = state_;

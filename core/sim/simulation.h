@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/scene/scene.h"
+#include "core/sim/region_loss.h"
 #include "core/sim/sim_state.h"
 #include "core/sim/stage.h"
 
@@ -64,18 +65,19 @@ class Simulation {
   // Throws NumericalError once the frame has used /time/max_substeps substeps.
   void requireSubstepAllowed(const FrameStats& stats, const TimeStepLimit& limit,
                              double remaining) const;
-  // Runs one stage for dt: timed, its diagnostics kept, the state checked for NaN/Inf.
+  // Runs one stage for dt: timed, its diagnostics kept, the state checked for NaN/Inf and for
+  // a region emptied (checkRegionsKept).
   void runStage(Stage<D>& stage, double dt, FrameStats& stats);
   void checkFinite(const std::string& stage) const;
   // Throws NumericalError where a region lost most of its volume in `stage` without a topology
   // event (core/sim/region_loss.h); after the topology stage only takes the new volumes.
   void checkRegionsKept(const std::string& stage);
-  std::vector<double> regionVolumes() const;  // per region id, the ambient's left at 0
+  std::vector<RegionSize> regionSizes() const;  // per region id, the ambient's left empty
 
   const Scene& scene_;
   SimState<D> state_;
   std::vector<std::unique_ptr<Stage<D>>> stages_;
-  std::vector<double> region_volumes_;  // per region id after the last stage; empty before any
+  std::vector<RegionSize> region_sizes_;  // per region id after the last stage; empty before any
 };
 
 }  // namespace bubblesim

@@ -81,17 +81,25 @@ TEST(TestSimulation, TheTopologyStageMayRemoveARegion) {
 
 TEST(TestSimulation, OnlyRegionsWiderThanTheBandAreCheckedForLoss) {
   const double cell = 0.01 * 0.01;
-  const double checked = 64 * cell;  // kCheckedRegionCells^2 cells
+  const RegionSize ambient{1.0, true};
+  const RegionSize checked{64 * cell, true};  // kCheckedRegionCells^2 cells, a deep interior
+  auto lost = [&](RegionSize before, double after_volume, int dimension = 2) {
+    return firstLostRegion({ambient, before}, {ambient, {after_volume, false}}, cell, dimension)
+        .region;
+  };
   // Region 1 loses 51%: reported; 49%: not.
-  EXPECT_EQ(firstLostRegion({1.0, checked}, {1.0, 0.49 * checked}, cell, 2).region, 1);
-  EXPECT_EQ(firstLostRegion({1.0, checked}, {1.0, 0.51 * checked}, cell, 2).region, -1);
-  // Under 64 cells, or the ambient, or a region new after the stage: not compared.
-  EXPECT_EQ(firstLostRegion({1.0, 0.99 * checked}, {1.0, 0.0}, cell, 2).region, -1);
-  EXPECT_EQ(firstLostRegion({1.0}, {0.0, 0.0}, cell, 2).region, -1);
-  EXPECT_EQ(firstLostRegion({1.0, checked}, {1.0, checked, 0.0}, cell, 2).region, -1);
+  EXPECT_EQ(lost(checked, 0.49 * checked.volume), 1);
+  EXPECT_EQ(lost(checked, 0.51 * checked.volume), -1);
+  // Under 64 cells, or no cell deeper than the band (a sheet, a filament): not checked.
+  EXPECT_EQ(lost({0.99 * checked.volume, true}, 0.0), -1);
+  EXPECT_EQ(lost({1000 * cell, false}, 0.0), -1);
+  // The ambient, or a region new after the stage: not compared.
+  EXPECT_EQ(firstLostRegion({ambient}, {{0.0, false}, {0.0, false}}, cell, 2).region, -1);
+  EXPECT_EQ(firstLostRegion({ambient, checked}, {ambient, checked, {0.0, false}}, cell, 2).region,
+            -1);
   // In 3D a region needs 512 cells.
-  EXPECT_EQ(firstLostRegion({1.0, 511 * cell}, {1.0, 0.0}, cell, 3).region, -1);
-  EXPECT_EQ(firstLostRegion({1.0, 512 * cell}, {1.0, 0.0}, cell, 3).region, 1);
+  EXPECT_EQ(lost({511 * cell, true}, 0.0, 3), -1);
+  EXPECT_EQ(lost({512 * cell, true}, 0.0, 3), 1);
 }
 
 TEST(TestSimulation, WithoutStagesAFrameIsOneSubstep) {
