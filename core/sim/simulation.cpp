@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "core/sim/region_loss.h"
-#include "core/sim/stage_plan.h"
 #include "core/sim/state_bytes.h"
 #include "core/sim/time_step_limits.h"
 
@@ -87,18 +86,18 @@ std::vector<RegionSize> Simulation<D>::regionSizes() const {
 }
 
 template <int D>
-void Simulation<D>::checkRegionsKept(const std::string& stage) {
+void Simulation<D>::checkRegionsKept(const Stage<D>& stage) {
+  if (!stage.changesRegionLevelSets()) return;
   std::vector<RegionSize> sizes = regionSizes();
-  // The topology stage's merges, bursts and removals are its events, each in the report.
-  const bool events_decide = stage == stageName(StageId::kTopology);
   const RegionLoss lost =
-      events_decide ? RegionLoss{}
-                    : firstLostRegion(region_sizes_, sizes, std::pow(state_.grid.dx(), D), D);
+      stage.recordsRegionChanges()
+          ? RegionLoss{}
+          : firstLostRegion(region_sizes_, sizes, std::pow(state_.grid.dx(), D), D);
   region_sizes_ = std::move(sizes);
   const InterfaceState<D>& in = state_.interfaces;
   if (lost.region < 0) return;
   std::ostringstream msg;
-  msg << "numerical failure in frame " << state_.frame + 1 << ", stage \"" << stage
+  msg << "numerical failure in frame " << state_.frame + 1 << ", stage \"" << stage.name()
       << "\": region \"" << in.table[lost.region].name << "\" lost "
       << static_cast<int>(std::lround(100.0 * (1.0 - lost.after / lost.before)))
       << "% of its volume in this stage (" << lost.before << " -> " << lost.after
@@ -131,7 +130,7 @@ void Simulation<D>::runStage(Stage<D>& stage, double dt, FrameStats& stats) {
   stats.stage_seconds[stage.name()] +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   checkFinite(stage.name());
-  checkRegionsKept(stage.name());
+  checkRegionsKept(stage);
   for (const auto& [figure, value] : stage.diagnostics()) {
     const std::string key = stage.name() + "." + figure;
     auto it = stats.diagnostics.find(key);

@@ -70,8 +70,9 @@ class Simulation {
   void runStage(Stage<D>& stage, double dt, FrameStats& stats);
   void checkFinite(const std::string& stage) const;
   // Throws NumericalError where a region lost most of its volume in `stage` without a topology
-  // event (core/sim/region_loss.h); after the topology stage only takes the new volumes.
-  void checkRegionsKept(const std::string& stage);
+  // event (core/sim/region_loss.h); skipped after a stage that leaves φ_i alone, and after one
+  // that records its changes (topology) only takes the new sizes.
+  void checkRegionsKept(const Stage<D>& stage);
   std::vector<RegionSize> regionSizes() const;  // per region id, the ambient's left empty
 
   const Scene& scene_;

@@ -27,6 +27,12 @@ class Stage {
   // Called once, when the stage joins a simulation (e.g. the MLSLS tracker seeds its particles).
   virtual void initialize(SimState<D>&) {}
   virtual void run(SimState<D>& state, double dt) = 0;
+  // Whether run() may change the regions' level sets φ_i; after a stage that does, the
+  // Simulation checks that no region was emptied without an event (core/sim/region_loss.h).
+  virtual bool changesRegionLevelSets() const { return true; }
+  // Whether every region the stage removes or empties is a recorded topology event (merges,
+  // bursts, removed fragments): then no region loss is a failure.
+  virtual bool recordsRegionChanges() const { return false; }
   // Figures of the last run() for the report (e.g. solver iterations); the frame keeps the
   // largest value over its substeps.
   virtual std::map<std::string, double> diagnostics() const { return {}; }

@@ -52,6 +52,7 @@ class PrescribedVelocity : public Stage<D> {
   PrescribedVelocity(const VelocityFieldSpec& field, double cfl, double frame_seconds)
       : sampler_(field, D), cfl_(cfl), frame_seconds_(frame_seconds) {}
   std::string name() const override { return "prescribed_velocity"; }
+  bool changesRegionLevelSets() const override { return false; }
   TimeStepLimit limit(const SimState<D>& state) const override;  // "cfl"
   void run(SimState<D>& state, double dt) override;
   // Of the last substep: "cells_per_substep", |u|_bound·dt/dx (the CFL number it had), and

@@ -21,6 +21,7 @@ class Projection : public Stage<D> {
  public:
   Projection(const Scene& scene, PoissonSolver& solver);
   std::string name() const override { return "projection"; }
+  bool changesRegionLevelSets() const override { return false; }
   TimeStepLimit limit(const SimState<D>& state) const override;
   void run(SimState<D>& state, double dt) override;
 

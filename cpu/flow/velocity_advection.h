@@ -27,6 +27,7 @@ class VelocityAdvection : public Stage<D> {
   VelocityAdvection(AdvectionScheme scheme, AdvectVelocityFn advect)
       : scheme_(scheme), advect_(std::move(advect)) {}
   std::string name() const override { return "advect_velocity"; }
+  bool changesRegionLevelSets() const override { return false; }
   void run(SimState<D>& state, double dt) override;
 
  private:

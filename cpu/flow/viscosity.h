@@ -58,6 +58,7 @@ class Viscosity : public Stage<D> {
   // The solver is the backend's; it outlives the stage.
   Viscosity(const Scene& scene, ViscositySolver& solver);
   std::string name() const override { return "viscosity"; }
+  bool changesRegionLevelSets() const override { return false; }
   void run(SimState<D>& state, double dt) override;
 
   std::map<std::string, double> diagnostics() const override {

@@ -21,6 +21,7 @@ class Topology : public Stage<D> {
   Topology(const TopologySpec& settings, std::vector<EventSpec> events)
       : settings_(settings), events_(std::move(events)), fired_(events_.size(), 0) {}
   std::string name() const override { return "topology"; }
+  bool recordsRegionChanges() const override { return true; }  // each change an event
   // Notes the liquid regions of one phase that touch at the start: a marker region inside a
   // liquid of its own phase (the vortex's disk) is a scene's choice, not a contact to merge.
   void initialize(SimState<D>& state) override;

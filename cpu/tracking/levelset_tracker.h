@@ -43,6 +43,7 @@ class LevelSetCurvature : public Stage<D> {
       LevelSetCurvatureScheme scheme = LevelSetCurvatureScheme::kCentralDifferences)
       : scheme_(scheme) {}
   std::string name() const override { return "interface_curvature"; }
+  bool changesRegionLevelSets() const override { return false; }
   void run(SimState<D>& state, double dt) override;
 
  private:

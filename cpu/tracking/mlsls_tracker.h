@@ -65,6 +65,7 @@ class ParticleAdvection : public MlslsStage<D> {
   explicit ParticleAdvection(MlslsSettings settings, ExactDistance<D> exact = {})
       : MlslsStage<D>(settings), exact_(std::move(exact)) {}
   std::string name() const override { return "advect_interfaces"; }
+  bool changesRegionLevelSets() const override { return false; }  // particles only
   void initialize(SimState<D>& state) override;
   void run(SimState<D>& state, double dt) override;
 
@@ -91,6 +92,7 @@ class GridToParticle : public MlslsStage<D> {
   GridToParticle(MlslsSettings settings, bool fit_curvatures)
       : MlslsStage<D>(settings), fit_curvatures_(fit_curvatures) {}
   std::string name() const override { return "grid_to_particle"; }
+  bool changesRegionLevelSets() const override { return false; }  // particles only
   void run(SimState<D>& state, double dt) override;
 
  private:
@@ -104,6 +106,7 @@ class MlsCurvature : public MlslsStage<D> {
  public:
   using MlslsStage<D>::MlslsStage;
   std::string name() const override { return "interface_curvature"; }
+  bool changesRegionLevelSets() const override { return false; }
   void run(SimState<D>& state, double dt) override;
 };
 

@@ -42,11 +42,14 @@ class BlowUpStage : public Stage<2> {
   }
 };
 
-// Empties region 1 (every stored cell far outside) on its first run, under a given name.
+// Empties region 1 (every stored cell far outside) on its first run, under a given name; as
+// the topology stage does with a merge when `records` (each change an event).
 class EmptyingStage : public Stage<2> {
  public:
-  explicit EmptyingStage(std::string name) : name_(std::move(name)) {}
+  explicit EmptyingStage(std::string name, bool records = false)
+      : name_(std::move(name)), records_(records) {}
   std::string name() const override { return name_; }
+  bool recordsRegionChanges() const override { return records_; }
   void run(SimState<2>& s, double) override {
     RegionalLevelSet<2>& phi = s.interfaces.phi[1];
     for (std::size_t n = 0; n < phi.storedCells(); ++n) phi.setStored(n, 1e9f);
@@ -54,6 +57,7 @@ class EmptyingStage : public Stage<2> {
 
  private:
   std::string name_;
+  bool records_;
 };
 
 }  // namespace
@@ -75,7 +79,7 @@ TEST(TestSimulation, ARegionLostWithoutATopologyEventIsReportedWithFrameAndStage
 TEST(TestSimulation, TheTopologyStageMayRemoveARegion) {
   const Scene scene = parseScene(testing::bubbleScene2D(), "t");
   Simulation<2> sim(scene, makeInitialState<2>(scene));
-  sim.addStage(std::make_unique<EmptyingStage>(stageName(StageId::kTopology)));
+  sim.addStage(std::make_unique<EmptyingStage>(stageName(StageId::kTopology), true));
   EXPECT_NO_THROW(sim.advanceFrame());
 }
 
