@@ -1,4 +1,4 @@
-# cpu: the OpenMP implementations of the pipeline's stages (flow, tracking, film).
+# cpu: the OpenMP implementations of the pipeline's stages (flow, tracking, topology, sources).
 add_library(bubblesim_cpu STATIC
   flow/poisson_mgpcg.cpp
   flow/advection.cpp
@@ -24,6 +24,8 @@ add_library(bubblesim_cpu STATIC
   topology/region_merge.cpp
   topology/free_surface.cpp
   topology/smallest_bubble.cpp
-  topology/topology_stage.cpp)
+  topology/topology_stage.cpp
+  sources/bubble_insertion.cpp
+  sources/bubble_emitters.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

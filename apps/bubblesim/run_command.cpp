@@ -395,9 +395,29 @@ std::string eventLine(int frame, const EventRecord& e) {
     line += e.regions[0] + " split into " + list(0);
   else if (e.kind == "merge")
     line += e.regions[1] + " merged into " + e.regions[0];
+
   else
     line += e.regions[0] + " lost a fragment of " + numberText(e.volumes[0]) + " (volume)";
   return line + " (" + e.reason + ")";
+}
+
+// One line per event, but one for all the bubbles the frame emitted:
+// "frame 12: emitted nozzle.4, nozzle.5 (2 bubbles)".
+std::vector<std::string> eventLines(int frame, const std::vector<EventRecord>& events) {
+  std::vector<std::string> lines;
+  std::string emitted;
+  int bubbles = 0;
+  for (const EventRecord& e : events) {
+    if (e.kind != "emit") {
+      lines.push_back(eventLine(frame, e));
+      continue;
+    }
+    emitted += (bubbles++ > 0 ? ", " : "") + e.regions[0];
+  }
+  if (bubbles > 0)
+    lines.push_back("frame " + std::to_string(frame) + ": emitted " + emitted + " (" +
+                    std::to_string(bubbles) + (bubbles == 1 ? " bubble)" : " bubbles)"));
+  return lines;
 }
 
 template <int D>
@@ -461,7 +481,7 @@ int simulate(const Scene& scene, const RunOptions& options, const RunContext& co
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report.addFrame(record);
     report.write();
-    for (const EventRecord& e : record.events) progress.message(eventLine(stats.frame, e));
+    for (const std::string& line : eventLines(stats.frame, record.events)) progress.message(line);
     progress.frameDone(stats.frame, stats.time, stats.substeps, record.wall_s, record.file);
     const bool stopping = g_stop.load() && f < range.last;
     checkpoints.frameDone(f, sim.saveState(), stopping);

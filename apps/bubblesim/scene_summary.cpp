@@ -34,7 +34,9 @@ FrameSizeEstimate printRegions(const Scene& scene, std::ostream& out) {
   }
   out << "interfaces:   " << formatBytes(static_cast<double>(state.bytes()))
       << " (chi_G, phi_G, regional level sets)\n";
-  const TimeStepLimit cap = capillaryLimit(state.table, scene.surface_tension, grid.dx());
+  // With the films between an emitter's bubbles.
+  const TimeStepLimit cap =
+      capillaryLimit(regionsOfTheRun(scene), scene.surface_tension, grid.dx());
   if (std::isfinite(cap.dt)) {
     const double frame_dt = 1.0 / scene.time.fps;
     const int substeps = static_cast<int>(std::ceil(frame_dt / cap.dt - 1e-9));

@@ -1,5 +1,6 @@
 #include "apps/pipeline/stage_factory.h"
 
+#include <optional>
 #include <stdexcept>
 
 #include "apps/pipeline/initial_state.h"
@@ -12,6 +13,7 @@
 #include "cpu/flow/velocity_advection.h"
 #include "cpu/flow/viscosity.h"
 #include "cpu/flow/viscosity_cg.h"
+#include "cpu/sources/bubble_emitters.h"
 #include "cpu/topology/topology_stage.h"
 
 #ifdef BUBBLESIM_HAVE_CUDA
@@ -69,6 +71,12 @@ std::unique_ptr<Stage<D>> makeStage(StageId id, const Scene& scene, Device devic
       return trackerStages<D>(scene.method.tracker)(id, scene);
     case StageId::kTopology:
       return std::make_unique<cpu::Topology<D>>(scene.method.topology, scene.events);
+    case StageId::kEmitBubbles: {
+      std::optional<cpu::MlslsSettings> particles;  // the new surfaces' seeds
+      if (scene.method.tracker == TrackerKind::kMlsls)
+        particles = cpu::MlslsSettings::fromScene(scene);
+      return std::make_unique<cpu::BubbleEmitters<D>>(scene, particles);
+    }
     case StageId::kAdvectVelocity:
       return std::make_unique<VelocityAdvection<D>>(scene.method.advection,
                                                     velocityAdvection(device));

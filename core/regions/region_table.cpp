@@ -25,16 +25,31 @@ bool RegionTable::hasLiquid() const {
                      [](const RegionInfo& r) { return r.kind == PhaseKind::kLiquid; });
 }
 
+std::string RegionTable::firstFreeName(const std::string& base) const {
+  int n = 1;
+  while (find(base + "." + std::to_string(n)) >= 0) ++n;
+  return base + "." + std::to_string(n);
+}
+
 int RegionTable::addChild(int parent) {
   RegionInfo row = rows_[static_cast<std::size_t>(parent)];
-  const std::string base = row.name + ".";
-  int n = 1;
-  while (find(base + std::to_string(n)) >= 0) ++n;
   row.id = size();
-  row.name = base + std::to_string(n);
+  row.name = firstFreeName(row.name);
   row.parent = parent;
   row.merged_into = -1;
   row.rest_volume = 0.0;
+  rows_.push_back(row);
+  return row.id;
+}
+
+int RegionTable::addEmitted(const std::string& emitter, int phase_index, const Phase& phase) {
+  RegionInfo row;
+  row.id = size();
+  row.name = firstFreeName(emitter);
+  row.phase = phase_index;
+  row.kind = phase.kind;
+  row.density = phase.density;
+  row.viscosity = phase.viscosity;
   rows_.push_back(row);
   return row.id;
 }

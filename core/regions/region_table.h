@@ -38,6 +38,9 @@ class RegionTable {
   // Appends a row for a region split from `parent` (same phase, name "<parent>.<n>" with the
   // lowest n no row uses yet); returns its id.
   int addChild(int parent);
+  // Appends a row for a bubble of `phase` (index `phase_index`) released by an emitter: name
+  // "<emitter>.<n>" with the lowest n no row uses yet, no parent; returns its id.
+  int addEmitted(const std::string& emitter, int phase_index, const Phase& phase);
   // The region that `id` is now part of: itself, or where its merges led.
   int survivorOf(int id) const;
   // The row with this name, or -1.
@@ -46,6 +49,9 @@ class RegionTable {
   std::string namesInIdOrder() const;
 
  private:
+  // "<base>.<n>" with the lowest n >= 1 that no row uses.
+  std::string firstFreeName(const std::string& base) const;
+
   std::vector<RegionInfo> rows_;
 };
 

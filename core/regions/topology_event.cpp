@@ -10,6 +10,8 @@ const char* toString(TopologyKind kind) {
       return "merge";
     case TopologyKind::kRemove:
       return "remove";
+    case TopologyKind::kEmit:
+      return "emit";
   }
   return "?";
 }

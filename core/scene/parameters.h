@@ -305,6 +305,23 @@ inline constexpr Parameter kEventFrame =
 inline constexpr Parameter kEventEvery =
     declareInteger("/events/*/every", "frames between the repeats of a \"smallest\" merge")
         .atLeast(1);
+// Bubble emitters (docs/scene-format.md "emitters").
+inline constexpr Parameter kEmitters =
+    declare("/emitters", T::kArray, "bubble emitters").defaultsTo("[]");
+inline constexpr Parameter kEmitterRate =
+    declare("/emitters/*/rate", T::kNumber, "bubbles per second").physical(0, 1e6, true);
+inline constexpr Parameter kEmitterRadius =
+    declare("/emitters/*/radius", T::kNumber, "the bubbles' radius, m").above(0);
+inline constexpr Parameter kEmitterRadiusRange =
+    declare("/emitters/*/radius/*", T::kNumber, "[smallest, largest] radius, m").above(0);
+inline constexpr Parameter kEmitterStart =
+    declare("/emitters/*/start", T::kNumber, "time of the first bubble, s")
+        .defaultsTo(0.0)
+        .physical(0, 1e9);
+// Its default, the end of the run, is computed by the parser.
+inline constexpr Parameter kEmitterStop =
+    declare("/emitters/*/stop", T::kNumber, "no bubble is due from this time on, s")
+        .physical(0, 1e9);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -370,6 +387,12 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kEvents,
     &param::kEventFrame,
     &param::kEventEvery,
+    &param::kEmitters,
+    &param::kEmitterRate,
+    &param::kEmitterRadius,
+    &param::kEmitterRadiusRange,
+    &param::kEmitterStart,
+    &param::kEmitterStop,
 };
 
 // The defaults that depend on the scene. n_seed: 8 along a 2D interface, 16 on a 3D one.

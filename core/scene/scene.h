@@ -121,6 +121,21 @@ struct EventSpec {
   std::string pointer;               // "/events/i", for messages
 };
 
+// A bubble emitter (/emitters/i, docs/scene-format.md "emitters"): from `start` until `stop` it
+// releases `rate` bubbles per second of the gas phase `phase`, bubble k (k = 0, 1, ...) due at
+// start + k / rate. Each is a sphere (a circle in 2D) of radius uniform in [radius_min,
+// radius_max] centred uniformly in the box [min, max], placed only where it lies inside one
+// liquid region with a margin (cpu/sources/bubble_emitter.h), and becomes region "<name>.<n>".
+struct EmitterSpec {
+  std::string name;
+  int phase = 0;  // index into Scene::phases, a gas
+  Point min{}, max{};
+  double rate = 1.0;  // bubbles per second
+  double radius_min = 0.0, radius_max = 0.0;
+  double start = 0.0, stop = 0.0;  // s; stop defaults to the end of the run
+  std::string pointer;             // "/emitters/i", for messages and events
+};
+
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.
 struct MethodSpec {
   TrackerKind tracker = TrackerKind::kMlsls;
@@ -156,7 +171,8 @@ struct Scene {
   VelocitySpec velocity;
   OutputSpec output;
   MethodSpec method;
-  std::vector<EventSpec> events;  // in frame order
+  std::vector<EventSpec> events;      // in frame order
+  std::vector<EmitterSpec> emitters;  // in scene order
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);
   std::string quality = param::kQuality.text;  // the preset that filled the method/time defaults
 

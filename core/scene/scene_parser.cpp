@@ -61,6 +61,17 @@ void requireRegionGridName(const std::string& value, const std::string& pointer)
                                     "region name");
 }
 
+// The object's "name": portable, no grid name of the frame files, and not in `names` (then
+// added); `clash` says why a name already there is refused.
+std::string newGridName(JsonObject& o, std::set<std::string>& names, const std::string& clash) {
+  const std::string name = o.string("name");
+  requirePortableName(name, o.pointerOf("name"));
+  requireRegionGridName(name, o.pointerOf("name"));
+  if (!names.insert(name).second)
+    throw SceneError(o.pointerOf("name"), "\"" + name + "\" " + clash);
+  return name;
+}
+
 // "$comment": one string, or an array of strings for a comment of several lines.
 void requireCommentText(const nlohmann::json& document) {
   const auto comment = document.find("$comment");
@@ -408,6 +419,93 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
   return events;
 }
 
+// /emitters/i/radius: one radius, or [smallest, largest] for radii drawn uniformly between.
+void parseEmitterRadius(JsonObject& e, const Scene& scene, EmitterSpec& emitter) {
+  const std::string at = e.pointerOf(keyOf(param::kEmitterRadius));
+  if (e.has("radius") && e.raw("radius").is_array()) {
+    const std::vector<double> range = e.numbers("radius", 2);
+    for (std::size_t k = 0; k < 2; ++k)
+      checkRange(param::kEmitterRadiusRange, range[k], at + "/" + std::to_string(k));
+    if (range[0] > range[1])
+      throw SceneError(at, "must be [smallest, largest]: " + numberText(range[0]) + " > " +
+                               numberText(range[1]));
+    emitter.radius_min = range[0];
+    emitter.radius_max = range[1];
+  } else {
+    emitter.radius_min = emitter.radius_max = e.number(param::kEmitterRadius);
+  }
+  const double dx = scene.domain.dx;
+  if (emitter.radius_min < dx)
+    throw SceneError(at, "a bubble of radius " + numberText(emitter.radius_min) +
+                             " is under one cell (dx = " + numberText(dx) +
+                             "): the grid cannot resolve it; raise the radius or the resolution");
+  double shortest = scene.domain.size[0];
+  for (int a = 1; a < scene.dimension; ++a) shortest = std::min(shortest, scene.domain.size[a]);
+  if (2 * emitter.radius_max >= shortest)
+    throw SceneError(at, "a bubble of radius " + numberText(emitter.radius_max) +
+                             " does not fit in the domain (shortest edge " + numberText(shortest) +
+                             ")");
+}
+
+// /emitters/i/box: where the bubbles' centres are drawn, inside the domain (min = max on an
+// axis: a plane, line or point of release).
+void parseEmitterBox(JsonObject box, const Scene& scene, EmitterSpec& emitter) {
+  const int d = scene.dimension;
+  const std::vector<double> lo = box.numbers("min", d), hi = box.numbers("max", d);
+  box.rejectUnknownKeys();
+  for (int a = 0; a < d; ++a) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    const double first = scene.domain.origin[k], last = first + scene.domain.size[k];
+    if (lo[k] > hi[k])
+      throw SceneError(
+          box.pointerOf("min") + "/" + std::to_string(a),
+          "is above /max on this axis (" + numberText(lo[k]) + " > " + numberText(hi[k]) + ")");
+    if (lo[k] < first || hi[k] > last)
+      throw SceneError(box.pointerOf(lo[k] < first ? "min" : "max") + "/" + std::to_string(a),
+                       "lies outside the domain [" + numberText(first) + ", " + numberText(last) +
+                           "] on this axis");
+  }
+  emitter.min = toPoint(lo);
+  emitter.max = toPoint(hi);
+}
+
+// /emitters: each {"name", "phase" (a gas), "box": {"min", "max"}, "rate", "radius"[, "start",
+// "stop"]}. `names` holds the regions' names; an emitter's name is new to it.
+std::vector<EmitterSpec> parseEmitters(json& list, const Scene& scene,
+                                       std::set<std::string>& names) {
+  std::vector<EmitterSpec> emitters;
+  bool liquid = false;
+  for (int id = 0; id < scene.regionCount(); ++id)
+    liquid = liquid || scene.phaseOf(id).kind == PhaseKind::kLiquid;
+  const double end = scene.time.frames / scene.time.fps;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    JsonObject e(list[i], "/emitters/" + std::to_string(i));
+    EmitterSpec emitter;
+    emitter.pointer = e.pointer();
+    emitter.name = newGridName(e, names,
+                               "is already the name of a region or an emitter (its bubbles are "
+                               "named after it)");
+    emitter.phase = phaseIndex(e, scene.phases);
+    if (scene.phases[static_cast<std::size_t>(emitter.phase)].kind != PhaseKind::kGas)
+      throw SceneError(e.pointerOf("phase"), "must be a gas phase: an emitter releases bubbles");
+    if (!liquid)
+      throw SceneError(e.pointer(),
+                       "needs a liquid region (or a liquid ambient) for its "
+                       "bubbles to form in; the scene has none");
+    parseEmitterBox(e.object("box"), scene, emitter);
+    emitter.rate = e.number(param::kEmitterRate);
+    parseEmitterRadius(e, scene, emitter);
+    emitter.start = e.number(param::kEmitterStart);
+    emitter.stop = e.number(param::kEmitterStop, end);
+    if (emitter.stop <= emitter.start)
+      throw SceneError(e.pointerOf("stop"),
+                       "must be after /start (" + numberText(emitter.start) + " s)");
+    e.rejectUnknownKeys();
+    emitters.push_back(std::move(emitter));
+  }
+  return emitters;
+}
+
 // One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
 // domain centre.
 VelocityFieldSpec parseVelocityField(JsonObject o, const Scene& scene) {
@@ -487,13 +585,9 @@ Scene parseScene(json document, const std::string& name) {
   for (std::size_t i = 0; i < regions.size(); ++i) {
     JsonObject r(regions[i], "/regions/" + std::to_string(i));
     RegionSpec region;
-    region.name = r.string("name");
-    requirePortableName(region.name, r.pointerOf("name"));
-    requireRegionGridName(region.name, r.pointerOf("name"));
-    if (!names.insert(region.name).second)
-      throw SceneError(r.pointerOf("name"), "region name \"" + region.name +
-                                                "\" is used twice (names must be unique, the "
-                                                "ambient region's included)");
+    region.name = newGridName(r, names,
+                              "is used twice (names must be unique, the ambient region's "
+                              "included)");
     region.phase = phaseIndex(r, scene.phases);
     region.shape = parser.shape(r.raw("shape"), r.pointerOf("shape"));
     r.rejectUnknownKeys();
@@ -512,7 +606,9 @@ Scene parseScene(json document, const std::string& name) {
                      "or this key to false");
 
   root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
-  root.rejectNotSupportedYet("emitters", "bubble emitters");
+  // Left out of the resolved scene when absent: scenes without emitters hash as before.
+  if (root.has(keyOf(param::kEmitters)))
+    scene.emitters = parseEmitters(root.array(keyOf(param::kEmitters)), scene, names);
   scene.events = parseEvents(root.array(keyOf(param::kEvents), /*required=*/false), scene);
   root.allow("$schema");   // for editors; not part of the resolved scene
   root.allow("$comment");  // what the scene shows, for its readers; not part of it either

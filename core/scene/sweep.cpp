@@ -4,6 +4,7 @@
 
 #include "core/scene/scene_error.h"
 #include "core/scene/scene_source.h"
+#include "core/sim/seeded_draw.h"
 
 namespace bubblesim {
 namespace {
@@ -108,13 +109,6 @@ nlohmann::json Sweep::variantDocument(const nlohmann::json& base, std::uint64_t 
     setAtPointer(document, variations_[k].pointer, variations_[k].values[pick[k]]);
   if (!variesSeed()) setAtPointer(document, "/seed", variantSeed(base_seed, index));
   return document;
-}
-
-std::uint64_t splitMix64(std::uint64_t x) {
-  std::uint64_t z = x + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
 }
 
 std::uint64_t variantSeed(std::uint64_t scene_seed, std::size_t index) {

@@ -52,6 +52,5 @@ class Sweep {
 // splitmix64(scene_seed * 2^32 + index) >> 34: a 30-bit seed (a valid /seed), distinct inputs
 // for every (seed, index) pair and well mixed, so neighbouring variants are unrelated.
 std::uint64_t variantSeed(std::uint64_t scene_seed, std::size_t index);
-std::uint64_t splitMix64(std::uint64_t x);
 
 }  // namespace bubblesim

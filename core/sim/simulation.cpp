@@ -237,9 +237,11 @@ void getMac(const char*& p, const char* end, MacField<D>& u, const char* what) {
 }
 
 // The rows saveState wrote: the scene's regions (the names must match) and those the topology
-// stage added since (docs/method.md §4 step 4), re-added in their order so that ids and names
-// agree.
-void loadRegionTable(const char*& p, const char* end, RegionTable& table) {
+// stage split off or the emitters released since (docs/method.md §4 step 4, "Sources"), re-added
+// in their order so that ids and names agree. An emitted row (no parent) is followed by its
+// phase index.
+void loadRegionTable(const char*& p, const char* end, const std::vector<Phase>& phases,
+                     RegionTable& table) {
   const int rows = get<std::int32_t>(p, end);
   if (rows < table.size() || rows > (1 << 24))
     throw StateFormatError("saved for another number of regions");
@@ -248,8 +250,15 @@ void loadRegionTable(const char*& p, const char* end, RegionTable& table) {
     const int parent = get<std::int32_t>(p, end);
     const int merged_into = get<std::int32_t>(p, end);
     if (r >= table.size()) {
-      if (parent < 0 || parent >= r) throw StateFormatError("a split region without its parent");
-      table.addChild(parent);
+      if (parent >= r) throw StateFormatError("a split region without its parent");
+      if (parent >= 0) {
+        table.addChild(parent);
+      } else {
+        const int phase = get<std::int32_t>(p, end);
+        if (phase < 0 || phase >= static_cast<int>(phases.size()))
+          throw StateFormatError("an emitted region of a phase the scene does not have");
+        table.addEmitted(name, phase, phases[static_cast<std::size_t>(phase)]);
+      }
       table[r].name = name;
     } else if (table[r].name != name) {
       throw StateFormatError("saved for other regions (\"" + name + "\" where the scene has \"" +
@@ -285,6 +294,7 @@ std::vector<char> Simulation<D>::saveState() const {
     putString(out, r.name);
     put<std::int32_t>(out, r.parent);
     put<std::int32_t>(out, r.merged_into);
+    if (r.id >= scene_.regionCount() && r.parent < 0) put<std::int32_t>(out, r.phase);  // emitted
     put<double>(out, r.rest_volume);
   }
   put<std::uint64_t>(out, in.phi.size());
@@ -328,7 +338,7 @@ void Simulation<D>::loadState(const std::vector<char>& bytes) {
   in.band = get<float>(p, end);
   getField(p, end, in.chi, "chi_G");
   getField(p, end, in.phi_global, "phi_G");
-  loadRegionTable(p, end, in.table);
+  loadRegionTable(p, end, scene_.phases, in.table);
   if (get<std::uint64_t>(p, end) != static_cast<std::uint64_t>(in.table.size()))
     throw StateFormatError("saved for another number of regional level sets");
   in.phi.resize(static_cast<std::size_t>(in.table.size()));

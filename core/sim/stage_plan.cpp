@@ -18,7 +18,8 @@ struct SceneNeeds {
 
 SceneNeeds sceneNeeds(const Scene& scene) {
   SceneNeeds needs;
-  const bool interfaces = scene.regionCount() > 1;
+  // An emitter's bubbles are interfaces the scene will have.
+  const bool interfaces = scene.regionCount() > 1 || !scene.emitters.empty();
   const bool gravity = std::any_of(scene.gravity.begin(), scene.gravity.begin() + scene.dimension,
                                    [](double g) { return g != 0; });
   const bool tension = scene.surface_tension > 0 && interfaces;
@@ -89,9 +90,10 @@ bool sharesALiquid(const Scene& scene) {
   return false;
 }
 
-// A gas ambient and a gas region: a bubble can burst into the air.
+// A gas ambient and a gas region (or an emitter of bubbles): a bubble can burst into the air.
 bool canBurst(const Scene& scene) {
   if (scene.phaseOf(0).kind != PhaseKind::kGas) return false;
+  if (!scene.emitters.empty()) return true;
   for (int id = 1; id < scene.regionCount(); ++id)
     if (scene.phaseOf(id).kind == PhaseKind::kGas) return true;
   return false;
@@ -129,6 +131,10 @@ const StageRow kStages[] = {
     {StageId::kParticleToGrid, "particle_to_grid", trackerStage},
     {StageId::kGridToParticle, "grid_to_particle", trackerStage},
     {StageId::kTopology, "topology", topologyStage},
+    {StageId::kEmitBubbles, "emit_bubbles",
+     [](StageId, const Scene& s, const SceneNeeds&) -> std::string {
+       return s.emitters.empty() ? "" : "/emitters release bubbles";
+     }},
     {StageId::kInterfaceCurvature, "interface_curvature",
      [](StageId, const Scene& s, const SceneNeeds& n) -> std::string {
        return n.curvature ? trackerRow(s.method.tracker).curvature : "";

@@ -19,6 +19,7 @@ enum class StageId {
   kParticleToGrid,
   kGridToParticle,
   kTopology,
+  kEmitBubbles,
   kInterfaceCurvature,
   kAdvectVelocity,
   kViscosity,

@@ -37,10 +37,18 @@ TimeStepLimit capillaryLimit(const RegionTable& table, double surface_tension, d
   return limit;
 }
 
+RegionTable regionsOfTheRun(const Scene& scene) {
+  RegionTable table(scene);
+  for (const EmitterSpec& e : scene.emitters)
+    for (int k = 0; k < 2; ++k)
+      table.addEmitted(e.name, e.phase, scene.phases[static_cast<std::size_t>(e.phase)]);
+  return table;
+}
+
 void requireFeasibleSubsteps(const Scene& scene) {
   if (scene.velocity.prescribed) return;  // a kinematic scene runs no surface tension
   const TimeStepLimit capillary =
-      capillaryLimit(RegionTable(scene), scene.surface_tension, scene.domain.dx);
+      capillaryLimit(regionsOfTheRun(scene), scene.surface_tension, scene.domain.dx);
   const double frame_dt = 1.0 / scene.time.fps;
   const double needed = std::ceil(frame_dt / capillary.dt * (1 - 1e-9));
   if (needed <= scene.time.max_substeps) return;

@@ -35,6 +35,10 @@ double speedBound(const MacField<D>& u) {
 // unlimited when γ = 0 or the scene has one region.
 TimeStepLimit capillaryLimit(const RegionTable& table, double surface_tension, double dx);
 
+// The scene's regions and, for each emitter, two of its bubbles (a film between two of them is
+// a pair of its own): every pair of phases the run can bring into contact.
+RegionTable regionsOfTheRun(const Scene& scene);
+
 // Before a run: a scene whose capillary limit alone needs more than /time/max_substeps
 // substeps per frame cannot finish its first frame. Throws SceneError at /time/max_substeps
 // naming the substeps needed and what to change.

@@ -8,26 +8,11 @@
 #include <limits>
 #include <vector>
 
+#include "core/sim/seeded_draw.h"
 #include "cpu/tracking/level_set_sampling.h"
 #include "cpu/tracking/mlsls_tracker.h"
 
 namespace bubblesim::cpu {
-namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-double unitDraw(std::uint64_t& state) {
-  state = splitmix(state);
-  return static_cast<double>(state >> 11) * 0x1.0p-53;
-}
-
-}  // namespace
-
 template <int D>
 bool projectOntoLevelSet(const RegionalLevelSet<D>& phi, const Grid<D>& grid, Vec<D>& x,
                          Vec<D>& normal) {
@@ -100,8 +85,8 @@ void appendSeeds(const RegionalLevelSet<D>& phi, const Grid<D>& grid, const Mlsl
   for (std::ptrdiff_t s = 0; s < count; ++s) {
     const Index<D>& c = cells[static_cast<std::size_t>(s)];
     std::uint64_t state =
-        splitmix(settings.seed ^ splitmix(static_cast<std::uint64_t>(region) ^
-                                          splitmix(grid.cellLinear(c) ^ splitmix(draw))));
+        splitMix64(settings.seed ^ splitMix64(static_cast<std::uint64_t>(region) ^
+                                              splitMix64(grid.cellLinear(c) ^ splitMix64(draw))));
     const Vec<D> corner = grid.cellCenter(c) - Vec<D>::Constant(0.5 * dx);
     for (int k = 0; k < settings.particles_per_cell; ++k) {
       Vec<D> x;

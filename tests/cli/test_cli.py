@@ -316,7 +316,7 @@ class BadScenes(CliTestCase):
                                 "/events/0/merge/1", "names no region")
         self.assert_scene_fails(tiny(events=[{"frame": 9, "merge": ["bub", "pool"]}]),
                                 "/events/0/frame", "past the run's last frame")
-        self.assert_scene_fails(tiny(emitters=[]), "/emitters", "not supported yet")
+        self.assert_scene_fails(tiny(interfacial_flow={}), "/interfacial_flow", "not supported yet")
         self.assert_scene_fails(tiny(**{"output/grids": {"particles": True},
                                         "method/tracker": "levelset"}),
                                 "/output/grids/particles", "levelset tracker has no particles")
@@ -623,6 +623,31 @@ class GoodPaths(CliTestCase):
                  for n in (1, 2)]
         self.assertIn("bub2", names[0])
         self.assertNotIn("bub2", names[1])
+
+    def test_emitted_bubbles_are_reported_and_written(self):
+        """/emitters: the bubbles released are on the progress output once per frame, "emit"
+        events in report.json, regions of their own in the report and grids in the frames."""
+        emitter = {"name": "nozzle", "phase": "air", "box": {"min": [0.6, 0.2], "max": [0.8, 0.8]},
+                   "rate": 24, "radius": 0.08, "start": 0.5 / 24}
+        scene = tiny(name="emitting", emitters=[emitter],
+                     output={"prefix": "tinyp", "grids": {"regions": True}})
+        proc, report = self.run_report(scene)
+        self.assertIn("frame 1: emitted nozzle.1 (1 bubble)\n", proc.stdout)
+        self.assertIn(" emit_bubbles ", proc.stdout)  # the stages line
+        frames = report["frames"]
+        events = [e for f in frames for e in f["events"]]
+        self.assertGreaterEqual(len(events), 1)
+        for n, event in enumerate(events, start=1):
+            self.assertEqual((event["kind"], event["regions"], event["reason"]),
+                             ("emit", [f"nozzle.{n}", "pool"], "/emitters/0"))
+            self.assertAlmostEqual(event["volumes"][0], event["volumes"][1], delta=1e-12)
+        last = {r["name"]: r for r in frames[-1]["regions"]}
+        for n in range(1, len(events) + 1):
+            self.assertEqual(last[f"nozzle.{n}"]["phase"], "gas")
+        self.assertIsNotNone(vdb, "/usr/bin/python3 needs pyopenvdb for this test")
+        out = os.path.join(self.tmp, "out_emitting")
+        grids = {g.name for g in vdb.readAll(os.path.join(out, "tinyp.0001.vdb"))[0]}
+        self.assertIn("nozzle.1", grids)
 
     def test_prescribed_velocity_runs_only_the_tracker(self):
         scene = tiny(name="kinematic", velocity={"prescribed": {"x": "2 + 0*t", "y": "0"}},

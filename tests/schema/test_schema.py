@@ -70,6 +70,11 @@ def base_2d():
     }
 
 
+# An emitter that base_2d accepts: air bubbles (at least one cell, 1/16) in its water ambient.
+EMITTER = {"name": "nozzle", "phase": "air", "box": {"min": [0.2, 0.1], "max": [0.8, 0.2]},
+           "rate": 10, "radius": 0.08}
+
+
 def base_3d():
     return {
         "dimension": 3,
@@ -177,7 +182,17 @@ BAD_DOCUMENTS = [
                                      ("/method", {"tracker": "levelset"})),
      "/output/grids/particles: the levelset tracker has no particles"),
     ("interfacial_flow", edit(base_2d, ("/interfacial_flow", {})), "/interfacial_flow: not supported yet"),
-    ("emitters", edit(base_2d, ("/emitters", [])), "/emitters: not supported yet"),
+    ("emitter_rate_0", edit(base_2d, ("/emitters", [dict(EMITTER, rate=0)])),
+     "/emitters/0/rate: must be within (0, 1e+06]"),
+    ("emitter_without_box", edit(base_2d, ("/emitters", [{k: v for k, v in EMITTER.items()
+                                                           if k != "box"}])),
+     '/emitters/0: missing required key "box"'),
+    ("emitter_radius_negative", edit(base_2d, ("/emitters", [dict(EMITTER, radius=[-0.1, 0.1])])),
+     "/emitters/0/radius/0: must be > 0"),
+    ("emitter_start_negative", edit(base_2d, ("/emitters", [dict(EMITTER, start=-1)])),
+     "/emitters/0/start: must be within [0, 1e+09]"),
+    ("emitter_unknown_key", edit(base_2d, ("/emitters", [dict(EMITTER, size=1)])),
+     '/emitters/0/size: unknown key "size"'),
     ("event_without_frame", edit(base_2d, ("/events", [{"merge": ["bubble", "water"]}])),
      '/events/0: missing required key "frame"'),
     ("event_frame_0", edit(base_2d, ("/events", [{"frame": 0, "merge": ["a", "b"]}])),
@@ -228,6 +243,10 @@ GOOD_DOCUMENTS = [
         "rotation": {"degrees": 45, "axis": [1, 1, 0]}}))),
     ("schema_any_value", edit(base_2d, ("/$schema", 42))),
     ("comment_string", edit(base_2d, ("/$comment", "what it shows"))),
+    ("emitter", edit(base_2d, ("/emitters", [EMITTER]))),
+    ("emitter_of_a_radius_range_on_a_line", edit(base_2d, ("/emitters", [
+        dict(EMITTER, radius=[0.07, 0.09], box={"min": [0.3, 0.2], "max": [0.7, 0.2]},
+             start=0.5, stop=1.0)]))),
     ("comment_lines", edit(base_2d, ("/$comment", ["line one", "line two"]))),
     ("every_top_level_key", edit(base_2d, ("/$schema", "x.json"), ("/name", "a.b-c_D9"), ("/seed", 0),
                                  ("/gravity", [0, 0]), ("/surface_tension", 0),

@@ -2,6 +2,7 @@
 
 #include "core/scene/scene_error.h"
 #include "core/scene/scene_parser.h"
+#include "core/sim/stage_plan.h"
 #include "tests/unit/scene_fixtures.h"
 
 namespace bubblesim {
@@ -197,12 +198,82 @@ TEST(TestSceneParser, CircleIsTwoDimensional) {
 }
 
 TEST(TestSceneParser, BlocksOfLaterStagesAreNotSupportedYet) {
-  for (const char* key : {"interfacial_flow", "emitters"}) {
-    json doc = bubbleScene2D();
-    doc[key] = json::object();
-    EXPECT_EQ(errorPointer(doc), std::string("/") + key);
-    EXPECT_NE(errorText(doc).find("not supported yet"), std::string::npos);
-  }
+  json doc = bubbleScene2D();
+  doc["interfacial_flow"] = json::object();
+  EXPECT_EQ(errorPointer(doc), "/interfacial_flow");
+  EXPECT_NE(errorText(doc).find("not supported yet"), std::string::npos);
+}
+
+// An emitter of air bubbles (dx = 1/32) in bubbleScene2D's water.
+json withEmitter(const json& changes) {
+  json doc = bubbleScene2D();
+  json e = json::parse(R"({"name": "nozzle", "phase": "air",
+                           "box": {"min": [0.2, 0.1], "max": [0.8, 0.2]},
+                           "rate": 10, "radius": [0.04, 0.05]})");
+  e.merge_patch(changes);
+  doc["emitters"] = json::array({e});
+  return doc;
+}
+
+TEST(TestSceneParser, AnEmitterIsParsedWithItsDefaults) {
+  const Scene scene = parseScene(withEmitter(json::object()), "t");
+  ASSERT_EQ(scene.emitters.size(), 1u);
+  const EmitterSpec& e = scene.emitters[0];
+  EXPECT_EQ(e.name, "nozzle");
+  EXPECT_EQ(scene.phases[static_cast<std::size_t>(e.phase)].name, "air");
+  EXPECT_EQ(e.min[1], 0.1);
+  EXPECT_EQ(e.max[0], 0.8);
+  EXPECT_EQ(e.radius_min, 0.04);
+  EXPECT_EQ(e.radius_max, 0.05);
+  EXPECT_EQ(e.start, 0.0);
+  EXPECT_EQ(e.stop, 2.0);  // 48 frames at 24 fps
+  EXPECT_EQ(e.pointer, "/emitters/0");
+  EXPECT_EQ(scene.resolved.at("/emitters/0/stop"_json_pointer), 2.0);
+  const Scene fixed = parseScene(withEmitter({{"radius", 0.05}}), "t");
+  EXPECT_EQ(fixed.emitters[0].radius_min, 0.05);
+  EXPECT_EQ(fixed.emitters[0].radius_max, 0.05);
+  // Absent, the key stays out of the resolved scene: scenes without emitters hash as before.
+  EXPECT_FALSE(parseScene(bubbleScene2D(), "t").resolved.contains("emitters"));
+}
+
+TEST(TestSceneParser, AnEmitterThatCannotWorkIsAnErrorAtItsKey) {
+  const std::pair<json, std::string> cases[] = {
+      {{{"phase", "water"}}, "/emitters/0/phase"},            // not a gas
+      {{{"phase", "steam"}}, "/emitters/0/phase"},            // no such phase
+      {{{"name", "bubble"}}, "/emitters/0/name"},             // a region's name
+      {{{"name", "surface"}}, "/emitters/0/name"},            // a frame file's grid
+      {{{"name", "my nozzle"}}, "/emitters/0/name"},          // not portable
+      {{{"radius", 0.02}}, "/emitters/0/radius"},             // under one cell
+      {{{"radius", {0.05, 0.04}}}, "/emitters/0/radius"},     // not [smallest, largest]
+      {{{"radius", {0.05, -0.04}}}, "/emitters/0/radius/1"},  // not > 0
+      {{{"radius", 0.6}}, "/emitters/0/radius"},              // wider than the domain
+      {{{"rate", 0}}, "/emitters/0/rate"},
+      {{{"start", 1}, {"stop", 0.5}}, "/emitters/0/stop"},
+      {{{"box", {{"min", {0.5, 0.1}}, {"max", {0.4, 0.2}}}}}, "/emitters/0/box/min/0"},
+      {{{"box", {{"min", {0.2, 0.1}}, {"max", {0.8, 1.2}}}}}, "/emitters/0/box/max/1"},
+      {{{"box", {{"min", {0.2, 0.1, 0}}, {"max", {0.8, 0.2, 0}}}}}, "/emitters/0/box/min"},
+      {{{"size", 1}}, "/emitters/0/size"},
+  };
+  for (const auto& [changes, pointer] : cases)
+    EXPECT_EQ(errorPointer(withEmitter(changes)), pointer) << changes.dump();
+  json gas_only = withEmitter(json::object());
+  gas_only["ambient"]["phase"] = "air";
+  EXPECT_EQ(errorPointer(gas_only), "/emitters/0");
+  EXPECT_NE(errorText(gas_only).find("needs a liquid region"), std::string::npos);
+}
+
+// An emitter brings interfaces to a scene of the ambient alone: the tracker runs, and the
+// emission stage after the topology stage.
+TEST(TestSceneParser, AnEmitterIntoAPoolOfWaterPlansTheTrackerAndTheEmission) {
+  json doc = withEmitter(json::object());
+  doc["regions"] = json::array();
+  doc["surface_tension"] = 0.07;
+  const Scene scene = parseScene(doc, "t");
+  std::vector<std::string> names;
+  for (const PlannedStage& s : planStages(scene)) names.push_back(s.name);
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "advect_interfaces", "particle_to_grid", "grid_to_particle", "emit_bubbles",
+                       "interface_curvature", "advect_velocity", "projection"}));
 }
 
 // /events: two region names of the scene, a frame of the run; sorted by frame.

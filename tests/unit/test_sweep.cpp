@@ -6,6 +6,7 @@
 #include "core/scene/scene_parser.h"
 #include "core/scene/sweep.h"
 #include "core/sim/memory_estimate.h"
+#include "core/sim/seeded_draw.h"
 #include "tests/unit/scene_fixtures.h"
 
 namespace bubblesim {

@@ -8,9 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "apps/pipeline/stage_factory.h"
-#include "core/regions/region_statistics.h"
-#include "core/scene/scene_parser.h"
+#include "tests/validation/pipeline_run.h"
 
 namespace bubblesim {
 namespace {
@@ -43,19 +41,7 @@ json bubbleScene(const std::string& tracker, const json& regions) {
   return doc;
 }
 
-struct TopologyRun {
-  explicit TopologyRun(json doc)
-      : scene(parseScene(std::move(doc), "t")), pipeline(scene, Device::kCpu) {}
-  FrameStats frame() { return pipeline.simulation.advanceFrame(); }
-  const SimState<2>& state() const { return pipeline.simulation.state(); }
-  const RegionTable& table() const { return state().interfaces.table; }
-  double volume(int id) const {
-    return regionStatistics(state().interfaces, state().velocity)[static_cast<std::size_t>(id)]
-        .volume;
-  }
-  Scene scene;
-  Pipeline<2> pipeline;
-};
+using TopologyRun = testing::PipelineRun2D;
 
 class TestTopology : public ::testing::TestWithParam<std::string> {};
 
