@@ -6,6 +6,9 @@
   films hold). It failed with the levelset tracker (CFL, frame 19) and tripled its bubbles with
   mlsls while it used water and 24 cm air bubbles at 64², a breakup no tracker here resolves
   (docs/validation.md, foam example).
+- configs/paper/rising_bubbles_2d.json at a quarter of its cells (64 x 96), 6 frames: its emitter
+  releases bubbles on schedule as regions of their own, the tank gives up what each takes, and
+  the bubbles rise.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
   merges with it (the topology stage, a liquid merge), and the run goes through the impact, which
   the per-substep max_substeps prediction used to fail.
@@ -28,6 +31,7 @@ except ImportError:  # reported by the test that needs them
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXAMPLES = os.path.join(ROOT, "configs", "examples")
+PAPER = os.path.join(ROOT, "configs", "paper")
 FRAMES = 8
 BINARY = None
 
@@ -54,8 +58,8 @@ def pieces(grid, shape):
     return count
 
 
-def run(scene, frames, out, *settings):
-    command = [BINARY, "run", os.path.join(EXAMPLES, scene), "--out", out, "--backend", "cpu",
+def run(scene, frames, out, *settings, folder=EXAMPLES):
+    command = [BINARY, "run", os.path.join(folder, scene), "--out", out, "--backend", "cpu",
                "--threads", "2", "--frames", f"{frames}-{frames}"]
     for setting in settings:
         command += ["--set", setting]
@@ -111,6 +115,52 @@ class FoamExample(unittest.TestCase):
     def test_levelset(self):
         # Measured when written: drift -0.78% to +0.27%, rise 0.013-0.028, gaps -0.07 to -0.04.
         self.check("levelset", 0.03)
+
+
+class RisingBubblesScene(unittest.TestCase):
+    def test_the_emitter_releases_bubbles_on_schedule_and_they_rise(self):
+        frames = 6
+        with tempfile.TemporaryDirectory(prefix="bubblesim_rising_") as out:
+            report = run("rising_bubbles_2d.json", frames, out, "/domain/resolution=[64,96]",
+                         folder=PAPER)
+        self.assertEqual(report["status"], "complete")
+        emitted = [(f["frame"], e) for f in report["frames"] for e in f["events"]]
+        last = {r["name"]: r for r in report["frames"][-1]["regions"]}
+        first_seen = {}
+        for f in report["frames"]:
+            for r in f["regions"]:
+                first_seen.setdefault(r["name"], r)
+        drift = {e["regions"][0]: last[e["regions"][0]]["volume"] / e["volumes"][0] - 1
+                 for _, e in emitted}
+        rise = {n: last[n]["centroid"][1] - first_seen[n]["centroid"][1] for n in drift}
+        print("rising bubbles 64 x 96: emitted " + " ".join(
+                  f"{e['regions'][0]}@{f}" for f, e in emitted)
+              + "; volume since emission " + " ".join(f"{d:+.2%}" for d in drift.values())
+              + "; rise " + " ".join(f"{r:.3f}" for r in rise.values()))
+        # 12 per second from t = 0: due at 0, 1/12, 1/6 and 1/4 s (the end of frame 6). Each
+        # comes at its time or later: where its box has no room the emitter waits, and says so.
+        # Measured when written (2-core VM): frames 1, 2 and 4; the fourth waited in frame 6.
+        self.assertIn(len(emitted), (3, 4))
+        for k, (f, e) in enumerate(emitted):
+            self.assertGreaterEqual(e["time"], k / 12 - 1e-9)
+        for f in report["frames"]:
+            owed = min(4, math.floor(f["time"] * 12 + 1e-9) + 1)
+            made = sum(1 for g, _ in emitted if g <= f["frame"])
+            if made < owed:  # behind its schedule at the frame's end: it waited in the frame
+                self.assertEqual(f["diagnostics"]["emit_bubbles.emitters_waiting"], 1.0,
+                                 f"frame {f['frame']}")
+        for n, (_, e) in enumerate(emitted, start=1):
+            self.assertEqual((e["kind"], e["regions"], e["reason"]),
+                             ("emit", [f"nozzle.{n}", "tank"], "/emitters/0"))
+            self.assertAlmostEqual(e["volumes"][1], e["volumes"][0], delta=1e-12)
+            # Radii 0.04-0.06 by the Heaviside ramp at 2.6-3.8 cells: within 3% of the circles.
+            self.assertGreater(e["volumes"][0], 0.97 * math.pi * 0.04 ** 2)
+            self.assertLess(e["volumes"][0], 1.03 * math.pi * 0.06 ** 2)
+            self.assertEqual(last[f"nozzle.{n}"]["phase"], "gas")
+        self.assertEqual([f for f, _ in emitted][:2], [1, 2])  # t = 0 and 1/12 s (frame 2)
+        self.assertGreater(rise["nozzle.1"], 0.02)  # buoyancy lifts the first bubble
+        for name, d in drift.items():  # measured when written: +0.10%, -0.61%, +0.92%
+            self.assertLess(abs(d), 0.03, name)
 
 
 class DropletExample(unittest.TestCase):

@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""Rising-bubbles study (issue #17): configs/paper/rising_bubbles_2d.json per tracker and
+resolution, its emitter's bubbles and how well each keeps its volume once released.
+
+Usage: tools/study_rising_bubbles.py path/to/bubblesim [--trackers mlsls,levelset]
+           [--resolutions 128] [--frames 6,12,18,24] [--threads 2] [--set /ptr=value ...]
+           [--variant 'NAME:/ptr=value;/ptr=value' ...] [--label NAME] [--out docs/validation]
+
+A resolution is the cells along x (y has 1.5 times as many). At each frame asked it reads
+report.json: the bubbles released so far (the "emit" events), those that still exist, each
+bubble's volume (with the regions split from it) against the volume it was released with, the
+largest and smallest of those ratios, and the tank's volume against what it held minus what it
+gave up to the bubbles. A run that fails is measured on the frames it wrote, and its failure is a
+row of its own. Each --variant adds its --set edits to the runs under its name (the runs without
+them are the variant "base"). Writes rising_bubbles_<label>.csv beside printing a table.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from study_common import family_volumes, machine_description, timed_run  # noqa: E402
+
+SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "rising_bubbles_2d.json")
+TANK = 1.2  # the scene's tank: [0, 1] x [0, 1.2]
+
+
+def rows_of(report, frames, common):
+    """One row per frame asked that the run wrote."""
+    written = {f["frame"]: f for f in report["frames"]}
+    released, given, rows = {}, 0.0, []
+    for entry in report["frames"]:
+        for e in entry["events"]:
+            if e["kind"] == "emit":
+                released[e["regions"][0]] = e["volumes"][0]
+                given += e["volumes"][1]
+        if entry["frame"] not in frames:
+            continue
+        volumes = family_volumes([r for r in entry["regions"] if r["id"] != 0], report)
+        ratios = [volumes.get(n, 0.0) / v - 1 for n, v in released.items()]
+        present = sum(1 for n in released if volumes.get(n, 0.0) > 0)
+        rows.append(dict(common, frame=entry["frame"], time_s=entry["time"],
+                         released=len(released), present=present,
+                         largest_bubble_gain_percent=f"{100 * max(ratios):+.2f}",
+                         largest_bubble_loss_percent=f"{100 * min(ratios):+.2f}",
+                         tank_drift_percent=f"{100 * (volumes['tank'] / (TANK - given) - 1):+.3f}",
+                         waiting=entry["diagnostics"].get("emit_bubbles.emitters_waiting", 0)))
+    return rows, written
+
+
+def study(binary, tracker, resolution, frames, threads, sets, folder, variant="base"):
+    out = os.path.join(folder, f"{variant}_{tracker}_{resolution}")
+    command = [binary, "run", SCENE, "--out", out, "--threads", str(threads),
+               "--frames", f"1-{max(frames)}", "--set", f'/method/tracker="{tracker}"',
+               "--set", f"/domain/resolution=[{resolution},{resolution * 3 // 2}]"]
+    for s in sets:
+        command += ["--set", s]
+    failure, wall = timed_run(command, 3600)
+    try:
+        with open(os.path.join(out, "report.json")) as f:
+            report = json.load(f)
+    except (OSError, ValueError):
+        report = {"frames": []}
+    common = {"variant": variant, "tracker": tracker, "resolution": resolution}
+    rows, _ = rows_of(report, frames, common)
+    for r in rows:
+        r["wall_s"] = f"{wall:.1f}"
+    if failure:
+        rows.append(dict(common, status=failure, wall_s=f"{wall:.1f}"))
+    return rows
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("binary")
+    parser.add_argument("--trackers", default="mlsls,levelset")
+    parser.add_argument("--resolutions", default="128")
+    parser.add_argument("--frames", default="6,12,18,24")
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--set", action="append", default=[], dest="sets")
+    parser.add_argument("--variant", action="append", default=[], dest="variants",
+                        help="NAME:/ptr=value;/ptr=value (repeatable): runs with these edits too")
+    parser.add_argument("--label", default="study")
+    parser.add_argument("--out", default=os.path.join(os.path.dirname(HERE), "docs",
+                                                      "validation"))
+    args = parser.parse_args()
+    frames = [int(f) for f in args.frames.split(",")]
+    variants = [("base", [])]
+    for v in args.variants:
+        name, _, edits = v.partition(":")
+        variants.append((name, [e for e in edits.split(";") if e]))
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for name, edits in variants:
+            for tracker in args.trackers.split(","):
+                for resolution in (int(r) for r in args.resolutions.split(",")):
+                    rows += study(args.binary, tracker, resolution, frames, args.threads,
+                                  args.sets + edits, folder, name)
+    print(f"# {machine_description()}, {args.threads} thread(s); --set {' '.join(args.sets)}")
+    keys = ["variant", "tracker", "resolution", "frame", "time_s", "released", "present",
+            "waiting", "largest_bubble_gain_percent", "largest_bubble_loss_percent",
+            "tank_drift_percent", "wall_s", "status"]
+    print(" | ".join(keys))
+    for r in rows:
+        print(" | ".join(str(r.get(k, "")) for k in keys))
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, f"rising_bubbles_{args.label}.csv")
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=keys)
+        writer.writeheader()
+        writer.writerows(rows)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
