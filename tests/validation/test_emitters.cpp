@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "apps/pipeline/stage_factory.h"
 #include "core/grid/math_constants.h"
 #include "cpu/sources/bubble_insertion.h"
 #include "tests/validation/pipeline_run.h"
@@ -142,6 +143,43 @@ TEST_P(TestEmitters, ACheckpointResumesTheSchedule) {
   EXPECT_EQ(first.table()[3].name, second.table()[3].name);
   EXPECT_EQ(a.events[0].volumes, b.events[0].volumes);
   for (int id = 0; id < 4; ++id) EXPECT_EQ(first.volume(id), second.volume(id)) << id;
+}
+
+// In 3D: a sphere of about 4/3 πr³ (r = 4 cells) in a pool of water, with particles on it under
+// mlsls, and the pool gives up the same volume.
+TEST_P(TestEmitters, A3DEmitterReleasesSpheres) {
+  json doc = {{"dimension", 3},
+              {"domain", {{"size", {1.0, 1.0, 1.0}}, {"resolution", 24}}},
+              {"time", {{"fps", 24}, {"frames", 1}}},
+              {"gravity", {0.0, -1.0, 0.0}},
+              {"phases",
+               {{"water", {{"kind", "liquid"}, {"density", 1000}}},
+                {"air", {{"kind", "gas"}, {"density", 100}}}}},
+              {"ambient", {{"name", "pool"}, {"phase", "water"}}},
+              {"emitters",
+               {{{"name", "nozzle"},
+                 {"phase", "air"},
+                 {"box", {{"min", {0.4, 0.3, 0.4}}, {"max", {0.6, 0.3, 0.6}}}},
+                 {"rate", 1},
+                 {"radius", 4.0 / 24}}}},
+              {"method", {{"tracker", GetParam()}}}};
+  const Scene scene = parseScene(doc, "t");
+  Pipeline<3> pipeline(scene, Device::kCpu);
+  const FrameStats stats = pipeline.simulation.advanceFrame();
+  ASSERT_EQ(stats.events.size(), 1u);
+  const TopologyEvent& e = stats.events[0];
+  const double r = 4.0 / 24, sphere = 4.0 / 3.0 * kPi * r * r * r;
+  EXPECT_EQ(e.regions, (std::vector<int>{1, 0}));
+  EXPECT_NEAR(e.volumes[0], sphere, 0.02 * sphere);
+  EXPECT_NEAR(e.volumes[1], e.volumes[0], 1e-12);
+  const SimState<3>& state = pipeline.simulation.state();
+  EXPECT_EQ(state.interfaces.table[1].name, "nozzle.1");
+  if (GetParam() == "mlsls") {  // at least half of n_seed = 16 per cell of the sphere's area
+    ASSERT_EQ(state.particles.size(), 2u);
+    const double area_cells = 4 * kPi * 16.0;  // (r / dx)² = 16
+    EXPECT_GT(state.particles[1].size(), 8 * area_cells);
+    EXPECT_GT(state.particles[0].size(), 8 * area_cells);  // the pool's side of the surface
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(BothTrackers, TestEmitters, ::testing::Values("mlsls", "levelset"),
