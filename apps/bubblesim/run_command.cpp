@@ -401,22 +401,29 @@ std::string eventLine(int frame, const EventRecord& e) {
   return line + " (" + e.reason + ")";
 }
 
-// One line per event, but one for all the bubbles the frame emitted:
-// "frame 12: emitted nozzle.4, nozzle.5 (2 bubbles)".
+// One line per event, but one for all the bubbles the frame emitted, the first three and the
+// last named: "frame 12: emitted nozzle.4, nozzle.5 (2 bubbles)",
+// "frame 1: emitted b.1, b.2, b.3, ..., b.1089 (1089 bubbles)".
 std::vector<std::string> eventLines(int frame, const std::vector<EventRecord>& events) {
-  std::vector<std::string> lines;
-  std::string emitted;
-  int bubbles = 0;
+  std::vector<std::string> lines, emitted;
   for (const EventRecord& e : events) {
-    if (e.kind != "emit") {
+    if (e.kind == "emit")
+      emitted.push_back(e.regions[0]);
+    else
       lines.push_back(eventLine(frame, e));
-      continue;
-    }
-    emitted += (bubbles++ > 0 ? ", " : "") + e.regions[0];
   }
-  if (bubbles > 0)
-    lines.push_back("frame " + std::to_string(frame) + ": emitted " + emitted + " (" +
-                    std::to_string(bubbles) + (bubbles == 1 ? " bubble)" : " bubbles)"));
+  if (emitted.empty()) return lines;
+  std::string names;
+  for (std::size_t k = 0; k < emitted.size(); ++k) {
+    if (k == 3 && emitted.size() > 4) {
+      names += ", ..., " + emitted.back();
+      break;
+    }
+    names += (k > 0 ? ", " : "") + emitted[k];
+  }
+  lines.push_back("frame " + std::to_string(frame) + ": emitted " + names + " (" +
+                  std::to_string(emitted.size()) +
+                  (emitted.size() == 1 ? " bubble)" : " bubbles)"));
   return lines;
 }
 

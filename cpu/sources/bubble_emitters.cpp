@@ -37,8 +37,6 @@ int BubbleEmitters<D>::emitDue(SimState<D>& state, std::size_t i, double time) {
     TopologyEvent event =
         insertBubble(state, e, e.phase, phases_[static_cast<std::size_t>(e.phase)], bubble, host,
                      particles_ ? &*particles_ : nullptr, draw);
-    // The next draw reads χ_G: the bubble just made is a region there.
-    projectOverlapsAndRebuild(state.interfaces);
     state.topology_events.push_back(std::move(event));
     ++emitted_[i];
     ++made;
@@ -60,6 +58,7 @@ void BubbleEmitters<D>::run(SimState<D>& state, double dt) {
   for (std::size_t k = events; k < state.topology_events.size(); ++k)
     state.topology_events[k].time = state.time + dt;
   if (made > 0) {
+    projectOverlapsAndRebuild(state.interfaces);
     // What the tracker and the flow cached for this substep describes the old regions.
     state.particle_curvature_substep = -1;
     state.face_density_substep = -1;

@@ -84,6 +84,7 @@ TopologyEvent insertBubble(SimState<D>& state, const EmitterSpec& emitter, int p
   phi.forEachCell([&](const Index<D>& c) {
     const float d = static_cast<float>((grid.cellCenter(c) - bubble.centre).norm() - bubble.radius);
     phi.set(c, d);
+    if (d < 0) in.chi(c) = id;  // the next draw's fit test sees the bubble
     if (!liquid.inBox(c)) return;
     const float before = liquid.value(c);
     liquid.set(c, std::max(before, -d));

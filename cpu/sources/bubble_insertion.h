@@ -40,8 +40,9 @@ int liquidHost(const InterfaceState<D>& interfaces, const Grid<D>& grid,
 // Inserts the bubble into `host` as a new region of `phase` (index `phase_index`) named
 // "<emitter>.<n>" and returns the event (regions: the bubble, the host; volumes: the bubble's
 // and what the host gave up). `particles`, when given, seeds MLSLS particles on the bubble's
-// surface for the bubble and for the host (draw number `draw`), moved onto the exact sphere. χ_G
-// and φ_G are the caller's to rebuild (projectOverlapsAndRebuild).
+// surface for the bubble and for the host (draw number `draw`), moved onto the exact sphere. The
+// bubble's cells are marked in χ_G, for the next fit test; the rest of χ_G and φ_G are the
+// caller's to rebuild (projectOverlapsAndRebuild), once for all the bubbles of a substep.
 template <int D>
 TopologyEvent insertBubble(SimState<D>& state, const EmitterSpec& emitter, int phase_index,
                            const Phase& phase, const BubbleDraw<D>& bubble, int host,

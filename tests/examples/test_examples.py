@@ -9,6 +9,8 @@
 - configs/paper/rising_bubbles_2d.json at a quarter of its cells (64 x 96), 6 frames: its emitter
   releases bubbles on schedule as regions of their own, the tank gives up what each takes, and
   the bubbles rise.
+- configs/bench/many_bubbles_2d.json: one substep fills a pool with 1835 bubbles, each a region;
+  the run goes on, and the interfaces' memory follows the bubbles, not regions x cells.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
   merges with it (the topology stage, a liquid merge), and the run goes through the impact, which
   the per-substep max_substeps prediction used to fail.
@@ -161,6 +163,24 @@ class RisingBubblesScene(unittest.TestCase):
         self.assertGreater(rise["nozzle.1"], 0.02)  # buoyancy lifts the first bubble
         for name, d in drift.items():  # measured when written: +0.10%, -0.61%, +0.92%
             self.assertLess(abs(d), 0.03, name)
+
+
+class ManyBubbles(unittest.TestCase):
+    def test_nearly_two_thousand_regions_run_in_memory_that_follows_the_interfaces(self):
+        bench = os.path.join(ROOT, "configs", "bench")
+        with tempfile.TemporaryDirectory(prefix="bubblesim_many_") as out:
+            report = run("many_bubbles_2d.json", 2, out, folder=bench)
+        self.assertEqual(report["status"], "complete")
+        last = report["frames"][-1]
+        regions = len(last["regions"])
+        cells = 512 * 512
+        per_region_grids = regions * cells * 4  # one float grid per region over the domain
+        held = last["memory"]["interface_bytes"]
+        print(f"many bubbles: {regions} regions; interfaces {held} bytes "
+              f"({held / per_region_grids:.2%} of one grid per region)")
+        # Measured when written (2-core VM): 1855 regions (1854 bubbles and the pool), 2.8 s.
+        self.assertGreater(regions, 1500)
+        self.assertLess(held, 0.05 * per_region_grids)  # measured: 0.31%
 
 
 class DropletExample(unittest.TestCase):
