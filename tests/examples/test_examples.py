@@ -9,6 +9,8 @@
 - configs/paper/rising_bubbles_2d.json at a quarter of its cells (64 x 96), 6 frames: its emitter
   releases bubbles on schedule as regions of their own, the tank gives up what each takes, and
   the bubbles rise.
+- configs/paper/rising_bubbles_3d.json at 32 x 48 x 32 with bubbles of 1.6-2.2 cells, 3 frames:
+  the emitter releases spheres in 3D, each a region, and the tank gives up what each takes.
 - configs/bench/many_bubbles_2d.json: one substep fills a pool with 1835 bubbles, each a region;
   the run goes on, and the interfaces' memory follows the bubbles, not regions x cells.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
@@ -163,6 +165,28 @@ class RisingBubblesScene(unittest.TestCase):
         self.assertGreater(rise["nozzle.1"], 0.02)  # buoyancy lifts the first bubble
         for name, d in drift.items():  # measured when written: +0.10%, -0.61%, +0.92%
             self.assertLess(abs(d), 0.03, name)
+
+
+    def test_in_3d_the_emitter_releases_spheres(self):
+        with tempfile.TemporaryDirectory(prefix="bubblesim_rising3d_") as out:
+            report = run("rising_bubbles_3d.json", 3, out, "/domain/resolution=[32,48,32]",
+                         "/emitters/0/radius=[0.05,0.07]", "/emitters/0/rate=24", folder=PAPER)
+        self.assertEqual(report["status"], "complete")
+        emitted = [e for f in report["frames"] for e in f["events"]]
+        last = {r["name"]: r for r in report["frames"][-1]["regions"]}
+        print("rising bubbles 3D 32 x 48 x 32: " + " ".join(
+            f"{e['regions'][0]} {last[e['regions'][0]]['volume'] / e['volumes'][0] - 1:+.2%}"
+            for e in emitted))
+        # Due at 0, 1/24, 2/24 and 3/24 s: the first two in frame 1 (the second at its end).
+        # Measured when written (2-core VM): all four, then +0.77%, -0.02%, +1.82%, 0.00%.
+        self.assertIn(len(emitted), (3, 4))
+        for n, e in enumerate(emitted, start=1):
+            self.assertEqual((e["kind"], e["regions"]), ("emit", [f"nozzle.{n}", "tank"]))
+            self.assertAlmostEqual(e["volumes"][1], e["volumes"][0], delta=1e-12)
+            # Radii 0.05-0.07 (1.6-2.2 cells), with 10% for the Heaviside ramp at that size.
+            self.assertGreater(e["volumes"][0], 0.9 * 4 / 3 * math.pi * 0.05 ** 3)
+            self.assertLess(e["volumes"][0], 1.1 * 4 / 3 * math.pi * 0.07 ** 3)
+            self.assertLess(abs(last[f"nozzle.{n}"]["volume"] / e["volumes"][0] - 1), 0.05)
 
 
 class ManyBubbles(unittest.TestCase):
