@@ -23,7 +23,7 @@ std::unique_ptr<Stage<D>> levelSetStage(StageId id, const Scene& scene) {
     case StageId::kAdvectInterfaces:
       return std::make_unique<cpu::LevelSetAdvection<D>>(scene.method.advection);
     case StageId::kRedistance:
-      return std::make_unique<cpu::LevelSetRedistance<D>>();
+      return std::make_unique<cpu::LevelSetRedistance<D>>(scene.method.levelset_volume_correction);
     case StageId::kInterfaceCurvature:
       return std::make_unique<cpu::LevelSetCurvature<D>>(scene.method.levelset_curvature);
     default:

@@ -16,10 +16,24 @@ template <int D>
 double enclosedVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid) {
   const double dx = grid.dx();
   double cells = 0.0;
-  phi.forEachCell([&](const Index<D>& c) {
-    cells += heavisideRamp(phi.value(c), dx);
-  });
+  phi.forEachCell([&](const Index<D>& c) { cells += heavisideRamp(phi.value(c), dx); });
   return cells * std::pow(dx, D);
+}
+
+template <int D>
+double restVolumeShift(const RegionalLevelSet<D>& phi, const Grid<D>& grid, double rest_volume) {
+  if (!(rest_volume > 0.0)) return 0.0;
+  const double dx = grid.dx();
+  double weight = 0.0, ramp_cells = 0.0;
+  phi.forEachCell([&](const Index<D>& c) {
+    const double h = heavisideRamp(phi.value(c), dx);
+    weight += h;
+    if (h > 0.0 && h < 1.0) ramp_cells += 1.0;
+  });
+  if (ramp_cells == 0.0) return 0.0;
+  const double cell = std::pow(dx, D);
+  const double area = ramp_cells * cell / dx;  // dV/dφ of the ramp measure
+  return std::clamp((weight * cell - rest_volume) / area, -0.25 * dx, 0.25 * dx);
 }
 
 template <int D>
@@ -39,6 +53,8 @@ template struct InterfaceState<2>;
 template struct InterfaceState<3>;
 template double enclosedVolume<2>(const RegionalLevelSet<2>&, const Grid<2>&);
 template double enclosedVolume<3>(const RegionalLevelSet<3>&, const Grid<3>&);
+template double restVolumeShift<2>(const RegionalLevelSet<2>&, const Grid<2>&, double);
+template double restVolumeShift<3>(const RegionalLevelSet<3>&, const Grid<3>&, double);
 template Field<float, 2> mergedSurface<2>(const InterfaceState<2>&);
 template Field<float, 3> mergedSurface<3>(const InterfaceState<3>&);
 

@@ -36,6 +36,13 @@ inline double heavisideRamp(float phi, double dx) {
 template <int D>
 double enclosedVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid);
 
+// The uniform shift δ of φ_i that brings the region's volume (heavisideRamp) to `rest_volume`
+// to first order: (V − V0) / (dV/dφ), dV/dφ counting the cells the ramp crosses; clamped to
+// ±Δx/4 a call. Positive: the region is too large (φ_i + δ shrinks it). 0 without a rest
+// volume or an interface cell.
+template <int D>
+double restVolumeShift(const RegionalLevelSet<D>& phi, const Grid<D>& grid, double rest_volume);
+
 // The merged liquid surface (union of liquid regions), or the union of all non-ambient regions
 // when the scene has no liquid; clamped to ±band like the regional level sets.
 template <int D>

@@ -223,6 +223,10 @@ inline constexpr Parameter kLevelSetCurvature =
     declare("/method/levelset/curvature", T::kString, "levelset tracker's curvature scheme")
         .defaultsTo("central_differences")
         .oneOf(kLevelSetCurvatureNames);
+inline constexpr Parameter kLevelSetVolumeCorrection =
+    declare("/method/levelset/volume_correction", T::kBoolean,
+            "each region's level set shifted to its rest volume every substep")
+        .defaultsTo(0.0);
 // r_N (docs/method.md §2).
 inline constexpr Parameter kNarrowBand =
     declare("/method/narrow_band", T::kNumber, "narrow band half-width r_N, cells")
@@ -370,6 +374,7 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kTracker,
     &param::kAdvection,
     &param::kLevelSetCurvature,
+    &param::kLevelSetVolumeCorrection,
     &param::kNarrowBand,
     &param::kVolumeControl,
     &param::kParticlesPerCell,

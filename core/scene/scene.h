@@ -143,6 +143,8 @@ struct MethodSpec {
   double pressure_tolerance = param::kPressureTolerance.number;  // also the viscosity solve's
   int pressure_max_iterations = static_cast<int>(param::kPressureMaxIterations.number);
   LevelSetCurvatureScheme levelset_curvature = LevelSetCurvatureScheme::kCentralDifferences;
+  // levelset tracker: φ_i shifted to V0 every substep (docs/method.md, the levelset tracker)
+  bool levelset_volume_correction = param::kLevelSetVolumeCorrection.number != 0.0;
   double band_cells = param::kNarrowBand.number;  // narrow band r_N in cells (docs/method.md §2)
   bool volume_control = param::kVolumeControl.number != 0.0;  // Kim et al. 2007, per region
   // MLSLS tracker (docs/method.md §3–4): n_seed, r_MLS and r_RM (cells); the dimension's

@@ -325,6 +325,7 @@ void parseMethod(JsonObject o, int dimension, MethodSpec& m) {
   JsonObject levelset = o.optionalObject("levelset");
   m.levelset_curvature = static_cast<LevelSetCurvatureScheme>(
       optionIndex(param::kLevelSetCurvature, levelset.string(param::kLevelSetCurvature)));
+  m.levelset_volume_correction = levelset.boolean(param::kLevelSetVolumeCorrection);
   levelset.rejectUnknownKeys();
   m.band_cells = o.number(param::kNarrowBand);
   m.volume_control = o.boolean(param::kVolumeControl);

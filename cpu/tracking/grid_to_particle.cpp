@@ -144,21 +144,11 @@ std::size_t removeOffSurface(const std::vector<char>& off_surface, ParticleSet<D
 template <int D>
 double correctRegionVolume(const RegionalLevelSet<D>& phi, const Grid<D>& grid, double rest_volume,
                            ParticleSet<D>& particles) {
-  const double dx = grid.dx();
-  if (!(rest_volume > 0.0) || particles.size() == 0) return 0.0;
-  double weight = 0.0, ramp_cells = 0.0;
-  phi.forEachCell([&](const Index<D>& c) {
-    const double h = heavisideRamp(phi.value(c), dx);
-    weight += h;
-    if (h > 0.0 && h < 1.0) ramp_cells += 1.0;
-  });
-  if (ramp_cells == 0.0) return 0.0;
-  const double cell = std::pow(dx, D);
-  const double area = ramp_cells * cell / dx;  // dV/dφ of the ramp measure
-  const double shift = std::clamp((weight * cell - rest_volume) / area, -0.25 * dx, 0.25 * dx);
+  if (particles.size() == 0) return 0.0;
+  const double shift = restVolumeShift(phi, grid, rest_volume);
   for (std::size_t p = 0; p < particles.size(); ++p)
     particles.position[p] -= shift * particles.normal[p];
-  return shift / dx;
+  return shift / grid.dx();
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 // faces.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/flow/flow_views.h"
@@ -28,11 +30,19 @@ class LevelSetAdvection : public Stage<D> {
 };
 
 // Stage "redistance": fast sweeping in each band, then the overlap/vacuum projection, χ_G, φ_G.
+// With `volume_correction`, each region's φ_i (the ambient's aside) is then shifted by the one
+// amount that brings it to its rest volume (restVolumeShift), alternating with the projection.
 template <int D>
 class LevelSetRedistance : public Stage<D> {
  public:
+  explicit LevelSetRedistance(bool volume_correction) : volume_correction_(volume_correction) {}
   std::string name() const override { return "redistance"; }
   void run(SimState<D>& state, double dt) override;
+  std::map<std::string, double> diagnostics() const override { return diagnostics_; }
+
+ private:
+  bool volume_correction_;
+  std::map<std::string, double> diagnostics_;
 };
 
 // Stage "interface_curvature": fills SimState::interface_curvature.

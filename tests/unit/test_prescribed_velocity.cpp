@@ -119,7 +119,7 @@ TEST(TestPrescribedVelocity, TranslatesALevelSetCircle) {
   sim.addStage(std::make_unique<cpu::PrescribedVelocity<2>>(*scene.velocity.prescribed,
                                                             scene.time.cfl, 1.0 / scene.time.fps));
   sim.addStage(std::make_unique<cpu::LevelSetAdvection<2>>(AdvectionScheme::kMacCormack));
-  sim.addStage(std::make_unique<cpu::LevelSetRedistance<2>>());
+  sim.addStage(std::make_unique<cpu::LevelSetRedistance<2>>(/*volume_correction=*/false));
   const double area0 = regionStatistics(sim.state().interfaces, sim.state().velocity)[1].volume;
   FrameStats last;
   for (int f = 0; f < scene.time.frames; ++f) last = sim.advanceFrame();
