@@ -7,8 +7,8 @@
   mlsls while it used water and 24 cm air bubbles at 64², a breakup no tracker here resolves
   (docs/validation.md, foam example).
 - configs/paper/rising_bubbles_2d.json at a quarter of its cells (64 x 96), 6 frames: its emitter
-  releases bubbles on schedule as regions of their own, the tank gives up what each takes, and
-  the bubbles rise.
+  releases bubbles on schedule as regions of their own, the tank gives up what each takes, the
+  bubbles rise and keep their volume within the paper's 0.5%.
 - configs/paper/rising_bubbles_3d.json at 32 x 48 x 32 with bubbles of 1.6-2.2 cells, 3 frames:
   the emitter releases spheres in 3D, each a region, and the tank gives up what each takes.
 - configs/bench/many_bubbles_2d.json: one substep fills a pool with 1835 bubbles, each a region;
@@ -163,8 +163,10 @@ class RisingBubblesScene(unittest.TestCase):
             self.assertEqual(last[f"nozzle.{n}"]["phase"], "gas")
         self.assertEqual([f for f, _ in emitted][:2], [1, 2])  # t = 0 and 1/12 s (frame 2)
         self.assertGreater(rise["nozzle.1"], 0.02)  # buoyancy lifts the first bubble
-        for name, d in drift.items():  # measured when written: +0.10%, -0.61%, +0.92%
-            self.assertLess(abs(d), 0.03, name)
+        # The paper's target, 0.5% per bubble (levelset with its volume correction, the scene's
+        # tracker). Measured when written: -0.06%, -0.02%, -0.05%.
+        for name, d in drift.items():
+            self.assertLess(abs(d), 0.005, name)
 
 
     def test_in_3d_the_emitter_releases_spheres(self):
@@ -178,7 +180,7 @@ class RisingBubblesScene(unittest.TestCase):
             f"{e['regions'][0]} {last[e['regions'][0]]['volume'] / e['volumes'][0] - 1:+.2%}"
             for e in emitted))
         # Due at 0, 1/24, 2/24 and 3/24 s: the first two in frame 1 (the second at its end).
-        # Measured when written (2-core VM): all four, then +0.77%, -0.02%, +1.82%, 0.00%.
+        # Measured when written (2-core VM): all four, then -0.24%, -0.37%, -0.12%, 0.00%.
         self.assertIn(len(emitted), (3, 4))
         for n, e in enumerate(emitted, start=1):
             self.assertEqual((e["kind"], e["regions"]), ("emit", [f"nozzle.{n}", "tank"]))
@@ -186,7 +188,7 @@ class RisingBubblesScene(unittest.TestCase):
             # Radii 0.05-0.07 (1.6-2.2 cells), with 10% for the Heaviside ramp at that size.
             self.assertGreater(e["volumes"][0], 0.9 * 4 / 3 * math.pi * 0.05 ** 3)
             self.assertLess(e["volumes"][0], 1.1 * 4 / 3 * math.pi * 0.07 ** 3)
-            self.assertLess(abs(last[f"nozzle.{n}"]["volume"] / e["volumes"][0] - 1), 0.05)
+            self.assertLess(abs(last[f"nozzle.{n}"]["volume"] / e["volumes"][0] - 1), 0.01)
 
 
 class ManyBubbles(unittest.TestCase):
