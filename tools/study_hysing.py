@@ -7,6 +7,9 @@ c_min, t(c_min), V_max, t(V_max), y_c(3) with the reference table and V_c(t) wit
 series. Writes <out>/hysing_case1.csv, <out>/hysing_case1.md and <out>/hysing_case1.png.
 
 usage: study_hysing.py BUBBLESIM [--resolutions 40,80,160] [--out docs/validation] [--threads N]
+           [--tracker levelset|mlsls] [--set /ptr=value ...] [--label NAME]
+
+--set edits the scene of every run; --label then names the output files hysing_case1_<NAME>.*
 """
 import argparse
 import json
@@ -112,16 +115,24 @@ def main():
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "validation"))
     parser.add_argument("--threads", type=int)
     parser.add_argument("--tracker", default="levelset", choices=["levelset", "mlsls"])
+    parser.add_argument("--set", action="append", default=[], dest="sets")
+    parser.add_argument("--label", default="")
     args = parser.parse_args()
+    if args.sets and not args.label:
+        parser.error("--set needs a --label, so that the edited runs do not replace the files "
+                     "of the scene as it is")
     # levelset keeps the historical file names; other trackers get a suffix.
     stem = "hysing_case1" + ("" if args.tracker == "levelset" else "_" + args.tracker)
+    if args.label:
+        stem += "_" + args.label
+    edits = tuple(x for s in args.sets for x in ("--set", s))
     series = load_series()
     os.makedirs(args.out, exist_ok=True)
     results = []
     for cells in [int(c) for c in args.resolutions.split(",")]:
         with tempfile.TemporaryDirectory() as tmp:
             rows, wall = run_case(args.binary, cells, tmp, args.threads,
-                                  ("--set", f"/method/tracker={args.tracker}"))
+                                  ("--set", f"/method/tracker={args.tracker}", *edits))
         f = figures(rows, series)
         f.update({"h": f"1/{cells}", "cells": cells, "wall_s": wall, "rows": rows})
         results.append(f)
@@ -139,7 +150,10 @@ def main():
     with open(os.path.join(args.out, stem + ".md"), "w") as md:
         md.write(f"# Hysing et al. 2009, test case 1 (2D rising bubble), {args.tracker}\n\n")
         md.write(f"Produced by `tools/study_hysing.py {os.path.basename(args.binary)} --resolutions "
-                 f"{args.resolutions} --tracker {args.tracker}` on {machine}, threads "
+                 f"{args.resolutions} --tracker {args.tracker}"
+                 + "".join(f" --set {e}" for e in args.sets)
+                 + (f" --label {args.label}" if args.label else "")
+                 + f"` on {machine}, threads "
                  f"{args.threads or 'default'}.\n\n")
         md.write("| h | wall s | c_min | t(c_min) | V_max | t(V_max) | y_c(3) | L2(V_c − MooNMD)/L2 |\n")
         md.write("|---|---|---|---|---|---|---|---|\n")
