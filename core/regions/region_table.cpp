@@ -25,16 +25,16 @@ bool RegionTable::hasLiquid() const {
                      [](const RegionInfo& r) { return r.kind == PhaseKind::kLiquid; });
 }
 
-std::string RegionTable::firstFreeName(const std::string& base) const {
-  int n = 1;
+std::string RegionTable::takeFreeName(const std::string& base) {
+  int& n = next_suffix_.try_emplace(base, 1).first->second;
   while (find(base + "." + std::to_string(n)) >= 0) ++n;
-  return base + "." + std::to_string(n);
+  return base + "." + std::to_string(n++);
 }
 
 int RegionTable::addChild(int parent) {
   RegionInfo row = rows_[static_cast<std::size_t>(parent)];
   row.id = size();
-  row.name = firstFreeName(row.name);
+  row.name = takeFreeName(row.name);
   row.parent = parent;
   row.merged_into = -1;
   row.rest_volume = 0.0;
@@ -45,7 +45,7 @@ int RegionTable::addChild(int parent) {
 int RegionTable::addEmitted(const std::string& emitter, int phase_index, const Phase& phase) {
   RegionInfo row;
   row.id = size();
-  row.name = firstFreeName(emitter);
+  row.name = takeFreeName(emitter);
   row.phase = phase_index;
   row.kind = phase.kind;
   row.density = phase.density;

@@ -2,6 +2,7 @@
 // rest volume. Row 0 is the ambient region; the rest follow the scene's order.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,10 +50,13 @@ class RegionTable {
   std::string namesInIdOrder() const;
 
  private:
-  // "<base>.<n>" with the lowest n >= 1 that no row uses.
-  std::string firstFreeName(const std::string& base) const;
+  // "<base>.<n>" with the lowest n >= 1 that no row uses, taken. The search starts after the
+  // last n taken for `base`: names are never given back, so emitting N bubbles costs O(N) finds,
+  // not O(N²).
+  std::string takeFreeName(const std::string& base);
 
   std::vector<RegionInfo> rows_;
+  std::map<std::string, int> next_suffix_;  // per base name: where takeFreeName looks first
 };
 
 }  // namespace bubblesim

@@ -1,6 +1,6 @@
 // \brief A change of the region table (docs/method.md §4 step 4, the paper's §4 topology step): a
 // region split into its connected pieces, two regions merged into one, an unresolved fragment
-// removed, or a bubble emitted into a liquid (cpu/sources/bubble_emitter.h). The topology stage
+// removed, or a bubble emitted into a liquid (cpu/sources/bubble_emitters.h). The topology stage
 // records each; the run report lists a frame's events.
 #pragma once
 

@@ -125,7 +125,11 @@ struct EventSpec {
 // releases `rate` bubbles per second of the gas phase `phase`, bubble k (k = 0, 1, ...) due at
 // start + k / rate. Each is a sphere (a circle in 2D) of radius uniform in [radius_min,
 // radius_max] centred uniformly in the box [min, max], placed only where it lies inside one
-// liquid region with a margin (cpu/sources/bubble_emitter.h), and becomes region "<name>.<n>".
+// liquid region with a margin (cpu/sources/bubble_insertion.h), and becomes region "<name>.<n>".
+// A bubble keeps this many cells between its surface and any other region or the domain's
+// walls when it forms, so that it starts as one whole region inside one liquid.
+constexpr double kEmitterClearanceCells = 2.0;
+
 struct EmitterSpec {
   std::string name;
   int phase = 0;  // index into Scene::phases, a gas
@@ -143,7 +147,7 @@ struct MethodSpec {
   double pressure_tolerance = param::kPressureTolerance.number;  // also the viscosity solve's
   int pressure_max_iterations = static_cast<int>(param::kPressureMaxIterations.number);
   LevelSetCurvatureScheme levelset_curvature = LevelSetCurvatureScheme::kCentralDifferences;
-  // levelset tracker: φ_i shifted to V0 every substep (docs/method.md, the levelset tracker)
+  // levelset tracker: φ_i shifted to V0 every substep (cpu/tracking/levelset_stages.cpp)
   bool levelset_volume_correction = param::kLevelSetVolumeCorrection.number != 0.0;
   double band_cells = param::kNarrowBand.number;  // narrow band r_N in cells (docs/method.md §2)
   bool volume_control = param::kVolumeControl.number != 0.0;  // Kim et al. 2007, per region

@@ -470,6 +470,23 @@ void parseEmitterBox(JsonObject box, const Scene& scene, EmitterSpec& emitter) {
   emitter.max = toPoint(hi);
 }
 
+// Some centre of the box must keep the smallest bubble kEmitterClearanceCells from the walls;
+// otherwise no bubble could ever form and the emitter would wait for the whole run.
+void requireRoomInTheBox(const Scene& scene, const EmitterSpec& emitter, const std::string& at) {
+  const double reach = emitter.radius_min + kEmitterClearanceCells * scene.domain.dx;
+  for (int a = 0; a < scene.dimension; ++a) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    const double first = scene.domain.origin[k] + reach;
+    const double last = scene.domain.origin[k] + scene.domain.size[k] - reach;
+    if (std::max(first, emitter.min[k]) > std::min(last, emitter.max[k]))
+      throw SceneError(at, "has no centre on axis " + std::to_string(a) +
+                               " where a bubble of radius " + numberText(emitter.radius_min) +
+                               " keeps " + numberText(kEmitterClearanceCells) +
+                               " cells from the walls (centres within [" + numberText(first) +
+                               ", " + numberText(last) + "])");
+  }
+}
+
 // /emitters: each {"name", "phase" (a gas), "box": {"min", "max"}, "rate", "radius"[, "start",
 // "stop"]}. `names` holds the regions' names; an emitter's name is new to it.
 std::vector<EmitterSpec> parseEmitters(json& list, const Scene& scene,
@@ -496,7 +513,11 @@ std::vector<EmitterSpec> parseEmitters(json& list, const Scene& scene,
     parseEmitterBox(e.object("box"), scene, emitter);
     emitter.rate = e.number(param::kEmitterRate);
     parseEmitterRadius(e, scene, emitter);
+    requireRoomInTheBox(scene, emitter, e.pointerOf("box"));
     emitter.start = e.number(param::kEmitterStart);
+    if (!e.has("stop") && emitter.start >= end)
+      throw SceneError(e.pointerOf("start"), "is at or after the end of the run (" +
+                                                 numberText(end) + " s): no bubble would come");
     emitter.stop = e.number(param::kEmitterStop, end);
     if (emitter.stop <= emitter.start)
       throw SceneError(e.pointerOf("stop"),

@@ -338,6 +338,7 @@ void Simulation<D>::loadState(const std::vector<char>& bytes) {
   in.band = get<float>(p, end);
   getField(p, end, in.chi, "chi_G");
   getField(p, end, in.phi_global, "phi_G");
+  in.table = RegionTable(scene_);  // the saved rows past the scene's are re-added in order
   loadRegionTable(p, end, scene_.phases, in.table);
   if (get<std::uint64_t>(p, end) != static_cast<std::uint64_t>(in.table.size()))
     throw StateFormatError("saved for another number of regional level sets");

@@ -1,5 +1,6 @@
 #include "cpu/sources/bubble_emitters.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/sim/state_bytes.h"
@@ -47,8 +48,10 @@ template <int D>
 void BubbleEmitters<D>::run(SimState<D>& state, double dt) {
   const std::size_t events = state.topology_events.size();
   int made = 0, waiting = 0;
-  // A bubble due at the end of the substep is due in it, whatever the rounding of time + dt.
-  const double end = state.time + dt * (1 + 1e-9);
+  // A bubble due at the end of the substep is due in it, whatever the rounding of time + dt
+  // (late in a long run of short substeps the rounding of t outgrows 1e-9 dt).
+  const double t = state.time + dt;
+  const double end = t + std::max(1e-9 * dt, 4 * (std::nextafter(t, 2 * t + 1) - t));
   for (std::size_t i = 0; i < emitters_.size(); ++i) {
     made += emitDue(state, i, end);
     const EmitterSpec& e = emitters_[i];

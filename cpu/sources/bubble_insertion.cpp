@@ -50,7 +50,7 @@ BubbleDraw<D> drawBubble(const EmitterSpec& emitter, std::uint64_t seed, int ind
 template <int D>
 int liquidHost(const InterfaceState<D>& interfaces, const Grid<D>& grid,
                const BubbleDraw<D>& bubble) {
-  const double reach = bubble.radius + kEmitClearanceCells * grid.dx();
+  const double reach = bubble.radius + kEmitterClearanceCells * grid.dx();
   const Vec<D> first = grid.origin(), last = grid.origin() + grid.size();
   for (int a = 0; a < D; ++a)
     if (bubble.centre[a] - reach < first[a] || bubble.centre[a] + reach > last[a]) return -1;

@@ -26,13 +26,9 @@ template <int D>
 BubbleDraw<D> drawBubble(const EmitterSpec& emitter, std::uint64_t seed, int index,
                          std::uint64_t draw);
 
-// A bubble keeps this many cells between its surface and any other region or the domain's
-// walls when it forms, so that it starts as one whole region inside one liquid.
-constexpr double kEmitClearanceCells = 2.0;
-
 // The liquid region the bubble can form in: the region χ_G holds at every cell whose centre lies
-// within radius + kEmitClearanceCells·Δx of the bubble's centre, when that region is a liquid and
-// that ball lies inside the domain; -1 otherwise.
+// within radius + kEmitterClearanceCells·Δx (core/scene/scene.h) of the bubble's centre, when that
+// region is a liquid and that ball lies inside the domain; -1 otherwise.
 template <int D>
 int liquidHost(const InterfaceState<D>& interfaces, const Grid<D>& grid,
                const BubbleDraw<D>& bubble);

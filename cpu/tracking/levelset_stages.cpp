@@ -16,8 +16,11 @@ double shiftToRestVolumes(InterfaceState<D>& in, const Grid<D>& grid) {
     RegionalLevelSet<D>& phi = in.phi[id];
     const double shift = restVolumeShift(phi, grid, in.table[static_cast<int>(id)].rest_volume);
     if (shift == 0.0) continue;
+    // Cells clamped at ±band stay there: they say "far from the surface" (and a deep interior
+    // is what the region-loss check looks for).
     for (std::size_t n = 0; n < phi.storedCells(); ++n)
-      phi.setStored(n, phi.data()[n] + static_cast<float>(shift));
+      if (std::abs(phi.data()[n]) < phi.band())
+        phi.setStored(n, phi.data()[n] + static_cast<float>(shift));
     largest = std::max(largest, std::abs(shift) / grid.dx());
   }
   return largest;

@@ -71,7 +71,7 @@ def base_2d():
 
 
 # An emitter that base_2d accepts: air bubbles (at least one cell, 1/16) in its water ambient.
-EMITTER = {"name": "nozzle", "phase": "air", "box": {"min": [0.2, 0.1], "max": [0.8, 0.2]},
+EMITTER = {"name": "nozzle", "phase": "air", "box": {"min": [0.2, 0.1], "max": [0.8, 0.3]},
            "rate": 10, "radius": 0.08}
 
 

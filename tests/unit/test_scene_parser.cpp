@@ -253,6 +253,9 @@ TEST(TestSceneParser, AnEmitterThatCannotWorkIsAnErrorAtItsKey) {
       {{{"box", {{"min", {0.2, 0.1}}, {"max", {0.8, 1.2}}}}}, "/emitters/0/box/max/1"},
       {{{"box", {{"min", {0.2, 0.1, 0}}, {"max", {0.8, 0.2, 0}}}}}, "/emitters/0/box/min"},
       {{{"size", 1}}, "/emitters/0/size"},
+      {{{"start", 3}}, "/emitters/0/start"},  // after the run's end (2 s), with no stop given
+      // No centre keeps a bubble 2 cells (+ r) from the floor: it would wait for ever.
+      {{{"box", {{"min", {0.2, 0.0}}, {"max", {0.8, 0.05}}}}}, "/emitters/0/box"},
   };
   for (const auto& [changes, pointer] : cases)
     EXPECT_EQ(errorPointer(withEmitter(changes)), pointer) << changes.dump();

@@ -71,9 +71,11 @@ TEST_P(TestEmitters, BubblesComeOnScheduleAsGasRegionsTheLiquidMakesRoomFor) {
     EXPECT_NEAR(e.volumes[0], kPi * r * r, 0.02 * kPi * r * r);
     EXPECT_NEAR(e.volumes[1], e.volumes[0], 1e-12);
     EXPECT_NEAR(run.table()[id].rest_volume, e.volumes[0], 1e-15);
-    // Released at the end of the substep that reached (f - 0.5)/24 s.
-    EXPECT_GE(e.time, (f - 0.5) / 24.0);
-    EXPECT_LT(e.time, f / 24.0 + 1e-12);
+    // Released at the end of the substep that reached (f - 0.5)/24 s: not before, and within a
+    // substep after (the frame's substeps are of about equal length).
+    const double due = (f - 0.5) / 24.0, substep = 1.0 / 24 / stats.substeps;
+    EXPECT_GE(e.time, due);
+    EXPECT_LT(e.time - due, 1.5 * substep) << stats.substeps << " substeps";
     // The tank lost what the bubble took, up to the frame's own drift.
     EXPECT_NEAR(run.volume(1), tank_before - e.volumes[0], 0.02 * e.volumes[0]) << "frame " << f;
   }
@@ -86,8 +88,8 @@ TEST_P(TestEmitters, BubblesComeOnScheduleAsGasRegionsTheLiquidMakesRoomFor) {
 }
 
 // A box too small for more than a few bubbles and a rate far above what fits: the emitter
-// waits (its count falls behind the schedule), and no bubble overlaps another: each χ_G cell
-// count stays near its bubble's area.
+// waits (its count falls behind the schedule), and no bubble formed within 2 cells of another:
+// their centres are at least 2r + 2Δx apart (less a cell for the frame's motion).
 TEST_P(TestEmitters, ACrowdedEmitterWaitsForRoom) {
   json e = nozzle(1000, 0.05);
   e["box"] = {{"min", {0.4, 0.3}}, {"max", {0.6, 0.35}}};
@@ -96,13 +98,14 @@ TEST_P(TestEmitters, ACrowdedEmitterWaitsForRoom) {
   EXPECT_GE(stats.events.size(), 1u);
   EXPECT_LE(stats.events.size(), 3u);  // 0.2 wide: at most two, three where they rise apart
   EXPECT_EQ(stats.diagnostics.at("emit_bubbles.emitters_waiting"), 1.0);
-  const auto& chi = run.state().interfaces.chi;
-  const double cell = std::pow(run.state().grid.dx(), 2);
-  for (int id = 2; id < run.table().size(); ++id) {
-    std::size_t cells = 0;
-    for (std::size_t n = 0; n < chi.grid().cellCount(); ++n) cells += chi[n] == id ? 1 : 0;
-    EXPECT_NEAR(cells * cell, kPi * 0.05 * 0.05, 0.25 * kPi * 0.05 * 0.05) << id;
-  }
+  const auto rows = regionStatistics(run.state().interfaces, run.state().velocity);
+  const double dx = run.state().grid.dx();
+  for (int a = 2; a < run.table().size(); ++a)
+    for (int b = a + 1; b < run.table().size(); ++b) {
+      const double gap = std::hypot(rows[a].centroid[0] - rows[b].centroid[0],
+                                    rows[a].centroid[1] - rows[b].centroid[1]);
+      EXPECT_GT(gap, 2 * 0.05 + 2 * dx - dx) << a << " " << b;
+    }
 }
 
 // One thread or two: the same bubbles at the same times, and the same volumes after.
