@@ -1,5 +1,7 @@
-"""What the study scripts of tools/ share: a timed run of the binary, the machine line and the
-volume of a scene region with its split-off pieces."""
+"""What the study scripts of tools/ share: a timed run of the binary, the machine line, the
+volume of a scene region with its split-off pieces, and the arguments, loop and table of a study
+over trackers, resolutions and --variant edits."""
+import csv
 import os
 import platform
 import subprocess
@@ -42,3 +44,51 @@ def family_volumes(rows, report):
             name = parent[name]
         volumes[name] = volumes.get(name, 0.0) + r["volume"]
     return volumes
+
+
+def add_variant_study_arguments(parser, default_frames, default_out):
+    """The arguments of a study over trackers x resolutions x --variant edits."""
+    parser.add_argument("binary")
+    parser.add_argument("--trackers", default="mlsls,levelset")
+    parser.add_argument("--resolutions", default="128")
+    parser.add_argument("--frames", default=default_frames)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--set", action="append", default=[], dest="sets")
+    parser.add_argument("--variant", action="append", default=[], dest="variants",
+                        help="NAME:/ptr=value;/ptr=value (repeatable): runs with these edits too")
+    parser.add_argument("--label", default="study")
+    parser.add_argument("--out", default=default_out)
+
+
+def run_variant_study(args, study, folder):
+    """Rows of study(binary, tracker, resolution, frames, threads, sets, folder, variant) for the
+    variant "base" (args.sets only) and each --variant (its edits added), every tracker and
+    resolution."""
+    frames = [int(f) for f in args.frames.split(",")]
+    variants = [("base", [])]
+    for v in args.variants:
+        name, _, edits = v.partition(":")
+        variants.append((name, [e for e in edits.split(";") if e]))
+    rows = []
+    for name, edits in variants:
+        for tracker in args.trackers.split(","):
+            for resolution in (int(r) for r in args.resolutions.split(",")):
+                rows += study(args.binary, tracker, resolution, frames, args.threads,
+                              args.sets + edits, folder, name)
+    return rows
+
+
+def write_study_table(rows, keys, args, stem, cell_width=None):
+    """Prints the machine line and the rows as a table (cells cut to cell_width), and writes
+    <out>/<stem>_<label>.csv."""
+    print(f"# {machine_description()}, {args.threads} thread(s); --set {' '.join(args.sets)}")
+    print(" | ".join(keys))
+    for r in rows:
+        print(" | ".join(str(r.get(k, ""))[:cell_width] for k in keys))
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, f"{stem}_{args.label}.csv")
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=keys)
+        writer.writeheader()
+        writer.writerows(rows)
+    print(f"wrote {path}")

@@ -14,7 +14,6 @@ wrote, and its failure is a row of its own. Each --variant adds its --set edits 
 them are the variant "base"). Writes plateau_<label>.csv beside printing a table.
 """
 import argparse
-import csv
 import json
 import os
 import sys
@@ -23,7 +22,8 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import plateau_angles  # noqa: E402
-from study_common import family_volumes, machine_description, timed_run  # noqa: E402
+from study_common import (add_variant_study_arguments, family_volumes,  # noqa: E402
+                          run_variant_study, timed_run, write_study_table)
 
 SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "four_bubbles_2d.json")
 
@@ -71,44 +71,16 @@ def study(binary, tracker, resolution, frames, threads, sets, folder, variant="b
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("binary")
-    parser.add_argument("--trackers", default="mlsls,levelset")
-    parser.add_argument("--resolutions", default="128")
-    parser.add_argument("--frames", default="6,12,24")
-    parser.add_argument("--threads", type=int, default=2)
-    parser.add_argument("--set", action="append", default=[], dest="sets")
-    parser.add_argument("--variant", action="append", default=[], dest="variants",
-                        help="NAME:/ptr=value;/ptr=value (repeatable): runs with these edits too")
-    parser.add_argument("--label", default="study")
-    parser.add_argument("--out", default=os.path.join(os.path.dirname(HERE), "docs",
-                                                      "validation"))
+    add_variant_study_arguments(parser, "6,12,24",
+                                os.path.join(os.path.dirname(HERE), "docs", "validation"))
     args = parser.parse_args()
-    frames = [int(f) for f in args.frames.split(",")]
-    variants = [("base", [])]
-    for v in args.variants:
-        name, _, edits = v.partition(":")
-        variants.append((name, [e for e in edits.split(";") if e]))
-    rows = []
     with tempfile.TemporaryDirectory() as folder:
-        for name, edits in variants:
-            for tracker in args.trackers.split(","):
-                for resolution in (int(r) for r in args.resolutions.split(",")):
-                    rows += study(args.binary, tracker, resolution, frames, args.threads,
-                                  args.sets + edits, folder, name)
-    print(f"# {machine_description()}, {args.threads} thread(s); --set {' '.join(args.sets)}")
+        rows = run_variant_study(args, study, folder)
     keys = ["variant", "tracker", "resolution", "frame", "time_s", "junctions", "fitted",
             "largest_angle_deviation_percent", "angles_degrees", "largest_volume_drift_percent",
             "wall_s", "status"]
-    print(" | ".join(keys))
-    for r in rows:  # a broken cluster has dozens of junctions: the CSV keeps every angle
-        print(" | ".join(str(r.get(k, ""))[:60] for k in keys))
-    os.makedirs(args.out, exist_ok=True)
-    path = os.path.join(args.out, f"plateau_{args.label}.csv")
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=keys)
-        writer.writeheader()
-        writer.writerows(rows)
-    print(f"wrote {path}")
+    # A broken cluster has dozens of junctions: the table cuts them, the CSV keeps every angle.
+    write_study_table(rows, keys, args, "plateau", cell_width=60)
     return 0
 
 
