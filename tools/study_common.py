@@ -2,6 +2,7 @@
 volume of a scene region with its split-off pieces, and the arguments, loop and table of a study
 over trackers, resolutions and --variant edits."""
 import csv
+import json
 import os
 import platform
 import subprocess
@@ -92,3 +93,21 @@ def write_study_table(rows, keys, args, stem, cell_width=None):
         writer.writeheader()
         writer.writerows(rows)
     print(f"wrote {path}")
+
+
+def run_study_scene(binary, scene, out, tracker, resolution, last_frame, threads, sets):
+    """Runs `scene` with the tracker, the resolution (a JSON array text) and the --set edits,
+    frames 1 to last_frame; returns (failure status or None, wall seconds, report.json, with no
+    frames where the run wrote none)."""
+    command = [binary, "run", scene, "--out", out, "--threads", str(threads),
+               "--frames", f"1-{last_frame}", "--set", f'/method/tracker="{tracker}"',
+               "--set", f"/domain/resolution={resolution}"]
+    for s in sets:
+        command += ["--set", s]
+    failure, wall = timed_run(command, 3600)
+    try:
+        with open(os.path.join(out, "report.json")) as f:
+            report = json.load(f)
+    except (OSError, ValueError):
+        report = {"frames": []}
+    return failure, wall, report

@@ -23,23 +23,18 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import plateau_angles  # noqa: E402
 from study_common import (add_variant_study_arguments, family_volumes,  # noqa: E402
-                          run_variant_study, timed_run, write_study_table)
+                          run_study_scene, run_variant_study, write_study_table)
 
 SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "four_bubbles_2d.json")
 
 
 def study(binary, tracker, resolution, frames, threads, sets, folder, variant="base"):
     out = os.path.join(folder, f"{variant}_{tracker}_{resolution}")
-    command = [binary, "run", SCENE, "--out", out, "--threads", str(threads),
-               "--frames", f"1-{max(frames)}", "--set", f'/method/tracker="{tracker}"',
-               "--set", f"/domain/resolution=[{resolution},{resolution}]"]
-    for s in sets:
-        command += ["--set", s]
-    failure, wall = timed_run(command, 3600)
+    failure, wall, report = run_study_scene(binary, SCENE, out, tracker,
+                                            f"[{resolution},{resolution}]", max(frames), threads,
+                                            sets)
     rows = []
     try:
-        with open(os.path.join(out, "report.json")) as f:
-            report = json.load(f)
         with open(os.path.join(out, "scene.resolved.json")) as f:  # a variant may set it
             resolution = json.load(f)["domain"]["resolution"][0]
     except (OSError, ValueError, KeyError):

@@ -15,7 +15,6 @@ row of its own. Each --variant adds its --set edits to the runs under its name (
 them are the variant "base"). Writes rising_bubbles_<label>.csv beside printing a table.
 """
 import argparse
-import json
 import os
 import sys
 import tempfile
@@ -23,7 +22,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from study_common import (add_variant_study_arguments, family_volumes,  # noqa: E402
-                          run_variant_study, timed_run, write_study_table)
+                          run_study_scene, run_variant_study, write_study_table)
 
 SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "rising_bubbles_2d.json")
 TANK = 1.2  # the scene's tank: [0, 1] x [0, 1.2]
@@ -31,7 +30,6 @@ TANK = 1.2  # the scene's tank: [0, 1] x [0, 1.2]
 
 def rows_of(report, frames, common):
     """One row per frame asked that the run wrote."""
-    written = {f["frame"]: f for f in report["frames"]}
     released, given, rows = {}, 0.0, []
     for entry in report["frames"]:
         for e in entry["events"]:
@@ -49,24 +47,16 @@ def rows_of(report, frames, common):
                          largest_bubble_loss_percent=f"{100 * min(ratios):+.2f}",
                          tank_drift_percent=f"{100 * (volumes['tank'] / (TANK - given) - 1):+.3f}",
                          waiting=entry["diagnostics"].get("emit_bubbles.emitters_waiting", 0)))
-    return rows, written
+    return rows
 
 
 def study(binary, tracker, resolution, frames, threads, sets, folder, variant="base"):
     out = os.path.join(folder, f"{variant}_{tracker}_{resolution}")
-    command = [binary, "run", SCENE, "--out", out, "--threads", str(threads),
-               "--frames", f"1-{max(frames)}", "--set", f'/method/tracker="{tracker}"',
-               "--set", f"/domain/resolution=[{resolution},{resolution * 3 // 2}]"]
-    for s in sets:
-        command += ["--set", s]
-    failure, wall = timed_run(command, 3600)
-    try:
-        with open(os.path.join(out, "report.json")) as f:
-            report = json.load(f)
-    except (OSError, ValueError):
-        report = {"frames": []}
+    failure, wall, report = run_study_scene(binary, SCENE, out, tracker,
+                                            f"[{resolution},{resolution * 3 // 2}]", max(frames),
+                                            threads, sets)
     common = {"variant": variant, "tracker": tracker, "resolution": resolution}
-    rows, _ = rows_of(report, frames, common)
+    rows = rows_of(report, frames, common)
     for r in rows:
         r["wall_s"] = f"{wall:.1f}"
     if failure:
