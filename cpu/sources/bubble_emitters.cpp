@@ -19,11 +19,16 @@ BubbleEmitters<D>::BubbleEmitters(const Scene& scene, std::optional<MlslsSetting
       draws_(scene.emitters.size(), 0) {}
 
 template <int D>
+double BubbleEmitters<D>::nextDue(std::size_t i) const {
+  return emitters_[i].start + static_cast<double>(emitted_[i]) / emitters_[i].rate;
+}
+
+template <int D>
 int BubbleEmitters<D>::emitDue(SimState<D>& state, std::size_t i, double time) {
   const EmitterSpec& e = emitters_[i];
   int made = 0;
   while (true) {
-    const double due = e.start + static_cast<double>(emitted_[i]) / e.rate;
+    const double due = nextDue(i);
     if (due > time || due >= e.stop) return made;
     int host = -1;
     BubbleDraw<D> bubble;
@@ -54,9 +59,7 @@ void BubbleEmitters<D>::run(SimState<D>& state, double dt) {
   const double end = t + std::max(1e-9 * dt, 4 * (std::nextafter(t, 2 * t + 1) - t));
   for (std::size_t i = 0; i < emitters_.size(); ++i) {
     made += emitDue(state, i, end);
-    const EmitterSpec& e = emitters_[i];
-    const double due = e.start + static_cast<double>(emitted_[i]) / e.rate;
-    if (due <= end && due < e.stop) ++waiting;
+    if (nextDue(i) <= end && nextDue(i) < emitters_[i].stop) ++waiting;
   }
   for (std::size_t k = events; k < state.topology_events.size(); ++k)
     state.topology_events[k].time = state.time + dt;

@@ -36,6 +36,8 @@ class BubbleEmitters : public Stage<D> {
   void loadState(const SimState<D>& state, const char*& p, const char* end) override;
 
  private:
+  // When emitter i's next bubble is due: start + k / rate for its k-th.
+  double nextDue(std::size_t i) const;
   // Emits what emitter i owes by `time`; returns the bubbles made.
   int emitDue(SimState<D>& state, std::size_t i, double time);
 
