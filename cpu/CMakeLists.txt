@@ -26,6 +26,8 @@ add_library(bubblesim_cpu STATIC
   topology/smallest_bubble.cpp
   topology/topology_stage.cpp
   sources/bubble_insertion.cpp
-  sources/bubble_emitters.cpp)
+  sources/bubble_emitters.cpp
+  sources/nozzle.cpp
+  sources/liquid_sources.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

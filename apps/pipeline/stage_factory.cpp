@@ -14,6 +14,7 @@
 #include "cpu/flow/viscosity.h"
 #include "cpu/flow/viscosity_cg.h"
 #include "cpu/sources/bubble_emitters.h"
+#include "cpu/sources/liquid_sources.h"
 #include "cpu/topology/topology_stage.h"
 
 #ifdef BUBBLESIM_HAVE_CUDA
@@ -55,11 +56,19 @@ Solver& keepSolver(Device device, std::unique_ptr<Solver>& slot) {
   return *slot;
 }
 
+// The MLSLS settings a stage that makes new surfaces seeds them with; none with levelset.
+std::optional<cpu::MlslsSettings> newSurfaceSeeding(const Scene& scene) {
+  if (scene.method.tracker != TrackerKind::kMlsls) return std::nullopt;
+  return cpu::MlslsSettings::fromScene(scene);
+}
+
 // The factory column of the stage table (core/sim/stage_plan.cpp): one case per StageId.
 template <int D>
 std::unique_ptr<Stage<D>> makeStage(StageId id, const Scene& scene, Device device,
                                     StageResources& resources) {
   switch (id) {
+    case StageId::kLiquidSources:
+      return std::make_unique<cpu::LiquidSources<D>>(scene, newSurfaceSeeding(scene));
     case StageId::kPrescribedVelocity:
       return std::make_unique<cpu::PrescribedVelocity<D>>(*scene.velocity.prescribed,
                                                           scene.time.cfl, 1.0 / scene.time.fps);
@@ -71,12 +80,8 @@ std::unique_ptr<Stage<D>> makeStage(StageId id, const Scene& scene, Device devic
       return trackerStages<D>(scene.method.tracker)(id, scene);
     case StageId::kTopology:
       return std::make_unique<cpu::Topology<D>>(scene.method.topology, scene.events);
-    case StageId::kEmitBubbles: {
-      std::optional<cpu::MlslsSettings> particles;  // the new surfaces' seeds
-      if (scene.method.tracker == TrackerKind::kMlsls)
-        particles = cpu::MlslsSettings::fromScene(scene);
-      return std::make_unique<cpu::BubbleEmitters<D>>(scene, particles);
-    }
+    case StageId::kEmitBubbles:
+      return std::make_unique<cpu::BubbleEmitters<D>>(scene, newSurfaceSeeding(scene));
     case StageId::kAdvectVelocity:
       return std::make_unique<VelocityAdvection<D>>(scene.method.advection,
                                                     velocityAdvection(device));

@@ -326,6 +326,22 @@ inline constexpr Parameter kEmitterStart =
 inline constexpr Parameter kEmitterStop =
     declare("/emitters/*/stop", T::kNumber, "no bubble is due from this time on, s")
         .physical(0, 1e9);
+// Liquid sources (docs/scene-format.md "sources").
+inline constexpr Parameter kSources =
+    declare("/sources", T::kArray, "liquid sources (jets)").defaultsTo("[]");
+inline constexpr Parameter kSourceRadius =
+    declare("/sources/*/radius", T::kNumber, "the inflow disk's radius (2D: half-width), m")
+        .above(0);
+inline constexpr Parameter kSourceSpeed =
+    declare("/sources/*/speed", T::kNumber, "inflow speed, normal to the side, m/s")
+        .physical(0, 1e6, true);
+inline constexpr Parameter kSourceStart =
+    declare("/sources/*/start", T::kNumber, "time the inflow starts, s")
+        .defaultsTo(0.0)
+        .physical(0, 1e9);
+// Its default, the end of the run, is computed by the parser.
+inline constexpr Parameter kSourceStop =
+    declare("/sources/*/stop", T::kNumber, "time the inflow stops, s").physical(0, 1e9);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -398,6 +414,11 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kEmitterRadiusRange,
     &param::kEmitterStart,
     &param::kEmitterStop,
+    &param::kSources,
+    &param::kSourceRadius,
+    &param::kSourceSpeed,
+    &param::kSourceStart,
+    &param::kSourceStop,
 };
 
 // The defaults that depend on the scene. n_seed: 8 along a 2D interface, 16 on a 3D one.

@@ -140,6 +140,24 @@ struct EmitterSpec {
   std::string pointer;             // "/emitters/i", for messages and events
 };
 
+// A liquid source (/sources/i, docs/scene-format.md "sources"): from `start` until `stop`
+// liquid enters the domain through the disk (a segment in 2D) of radius `radius` about `centre`
+// on side (`axis`, `side`) at `speed`, normal to the side; it joins region `region` (a liquid
+// region of the scene). The nozzle, the cylinder of kNozzleDepthCells cells behind the disk, is
+// kept full of that liquid (cpu/sources/liquid_sources.h).
+constexpr double kNozzleDepthCells = 2.0;
+
+struct SourceSpec {
+  std::string name;
+  int region = 1;                  // region id (1 = /regions/0), a liquid
+  int axis = 1, side = 1;          // the side of the box: axis, 0 low / 1 high
+  Point centre{};                  // on the side: centre[axis] is the side's coordinate
+  double radius = 0.0;             // m
+  double speed = 0.0;              // m/s, into the domain
+  double start = 0.0, stop = 0.0;  // s; stop defaults to the end of the run
+  std::string pointer;             // "/sources/i", for messages
+};
+
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.
 struct MethodSpec {
   TrackerKind tracker = TrackerKind::kMlsls;
@@ -179,6 +197,7 @@ struct Scene {
   MethodSpec method;
   std::vector<EventSpec> events;      // in frame order
   std::vector<EmitterSpec> emitters;  // in scene order
+  std::vector<SourceSpec> sources;    // in scene order
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);
   std::string quality = param::kQuality.text;  // the preset that filled the method/time defaults
 

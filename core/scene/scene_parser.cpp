@@ -420,6 +420,19 @@ std::vector<EventSpec> parseEvents(json& list, const Scene& scene) {
   return events;
 }
 
+// "start" and "stop" of an emitter or a source: stop defaults to the run's `end`; without a
+// stop the start must come before it (else `idle` says what would happen), and stop > start.
+void parseActiveTime(JsonObject& o, const Parameter& start_key, const Parameter& stop_key,
+                     double end, const char* idle, double& start, double& stop) {
+  start = o.number(start_key);
+  if (!o.has("stop") && start >= end)
+    throw SceneError(o.pointerOf("start"),
+                     "is at or after the end of the run (" + numberText(end) + " s): " + idle);
+  stop = o.number(stop_key, end);
+  if (stop <= start)
+    throw SceneError(o.pointerOf("stop"), "must be after /start (" + numberText(start) + " s)");
+}
+
 // /emitters/i/radius: one radius, or [smallest, largest] for radii drawn uniformly between.
 void parseEmitterRadius(JsonObject& e, const Scene& scene, EmitterSpec& emitter) {
   const std::string at = e.pointerOf(keyOf(param::kEmitterRadius));
@@ -514,18 +527,96 @@ std::vector<EmitterSpec> parseEmitters(json& list, const Scene& scene,
     emitter.rate = e.number(param::kEmitterRate);
     parseEmitterRadius(e, scene, emitter);
     requireRoomInTheBox(scene, emitter, e.pointerOf("box"));
-    emitter.start = e.number(param::kEmitterStart);
-    if (!e.has("stop") && emitter.start >= end)
-      throw SceneError(e.pointerOf("start"), "is at or after the end of the run (" +
-                                                 numberText(end) + " s): no bubble would come");
-    emitter.stop = e.number(param::kEmitterStop, end);
-    if (emitter.stop <= emitter.start)
-      throw SceneError(e.pointerOf("stop"),
-                       "must be after /start (" + numberText(emitter.start) + " s)");
+    parseActiveTime(e, param::kEmitterStart, param::kEmitterStop, end, "no bubble would come",
+                    emitter.start, emitter.stop);
     e.rejectUnknownKeys();
     emitters.push_back(std::move(emitter));
   }
   return emitters;
+}
+
+// /sources/i/side and /centre: a side of the box (x- ... z+; z only in 3D) and the centre of
+// the inflow disk on it, its coordinates along the side's other axes in axis order.
+void parseSourcePlace(JsonObject& o, const Scene& scene, SourceSpec& source) {
+  const int d = scene.dimension;
+  const std::vector<std::string> sides{"x-", "x+", "y-", "y+", "z-", "z+"};
+  const std::string side = o.choice("side", sides);
+  const int k = static_cast<int>(std::find(sides.begin(), sides.end(), side) - sides.begin());
+  if (k / 2 >= d)
+    throw SceneError(o.pointerOf("side"), "names a z side, which a 2D scene does not have");
+  source.axis = k / 2;
+  source.side = k % 2;
+  const std::vector<double> in_plane = o.numbers("centre", d - 1);
+  const std::size_t n = static_cast<std::size_t>(source.axis);
+  source.centre[n] = scene.domain.origin[n] + source.side * scene.domain.size[n];
+  for (int a = 0, m = 0; a < d; ++a) {
+    if (a == source.axis) continue;
+    const std::size_t ka = static_cast<std::size_t>(a);
+    source.centre[ka] = in_plane[static_cast<std::size_t>(m++)];
+  }
+  source.radius = o.number(param::kSourceRadius);
+  const double dx = scene.domain.dx;
+  if (source.radius < dx)
+    throw SceneError(o.pointerOf("radius"), "is under one cell (dx = " + numberText(dx) +
+                                                "): no face of the side would carry the inflow");
+  // The disk keeps one cell from the side's edges: the nozzle's wall stays inside the domain.
+  for (int a = 0, m = 0; a < d; ++a) {
+    if (a == source.axis) continue;
+    const std::size_t ka = static_cast<std::size_t>(a);
+    const double first = scene.domain.origin[ka] + dx;
+    const double last = scene.domain.origin[ka] + scene.domain.size[ka] - dx;
+    if (source.centre[ka] - source.radius < first || source.centre[ka] + source.radius > last)
+      throw SceneError(o.pointerOf("centre") + "/" + std::to_string(m),
+                       "puts the inflow disk (radius " + numberText(source.radius) +
+                           ") within one cell of the side's edge along " + kAxisNames[a] +
+                           " (the disk must lie within [" + numberText(first) + ", " +
+                           numberText(last) + "])");
+    ++m;
+  }
+}
+
+// /sources: each {"name", "region" (a liquid region), "side", "centre", "radius", "speed"[,
+// "start", "stop"]}. The liquid they add must displace fluid through an open side.
+std::vector<SourceSpec> parseSources(json& list, const Scene& scene) {
+  std::vector<SourceSpec> sources;
+  std::set<std::string> names;
+  bool open = false;
+  for (int a = 0; a < scene.dimension; ++a)
+    open = open || scene.boundary[a][0] == BoundaryKind::kOpen ||
+           scene.boundary[a][1] == BoundaryKind::kOpen;
+  const double end = scene.time.frames / scene.time.fps;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    JsonObject o(list[i], "/sources/" + std::to_string(i));
+    SourceSpec source;
+    source.pointer = o.pointer();
+    source.name = o.string("name");
+    requirePortableName(source.name, o.pointerOf("name"));
+    if (!names.insert(source.name).second)
+      throw SceneError(o.pointerOf("name"), "\"" + source.name + "\" names another source too");
+    const std::string region = o.string("region");
+    source.region = -1;
+    for (int id = 1; id < scene.regionCount(); ++id)
+      if (scene.region(id).name == region) source.region = id;
+    if (source.region < 0)
+      throw SceneError(o.pointerOf("region"), "names no region of /regions (\"" + region + "\")");
+    if (scene.phaseOf(source.region).kind != PhaseKind::kLiquid)
+      throw SceneError(o.pointerOf("region"),
+                       "names a gas region (\"" + region + "\"): a source adds liquid");
+    if (!open)
+      throw SceneError(o.pointer(),
+                       "adds liquid to a closed box: set a side of /boundary to \"open\" for "
+                       "the fluid it displaces to leave through");
+    if (scene.velocity.prescribed)
+      throw SceneError(o.pointer(),
+                       "needs a solved flow; /velocity/prescribed sets the velocity instead");
+    parseSourcePlace(o, scene, source);
+    source.speed = o.number(param::kSourceSpeed);
+    parseActiveTime(o, param::kSourceStart, param::kSourceStop, end, "no liquid would come",
+                    source.start, source.stop);
+    o.rejectUnknownKeys();
+    sources.push_back(std::move(source));
+  }
+  return sources;
 }
 
 // One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
@@ -628,9 +719,11 @@ Scene parseScene(json document, const std::string& name) {
                      "or this key to false");
 
   root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
-  // Left out of the resolved scene when absent: scenes without emitters hash as before.
+  // Left out of the resolved scene when absent: scenes without emitters or sources hash as before.
   if (root.has(keyOf(param::kEmitters)))
     scene.emitters = parseEmitters(root.array(keyOf(param::kEmitters)), scene, names);
+  if (root.has(keyOf(param::kSources)))
+    scene.sources = parseSources(root.array(keyOf(param::kSources)), scene);
   scene.events = parseEvents(root.array(keyOf(param::kEvents), /*required=*/false), scene);
   root.allow("$schema");   // for editors; not part of the resolved scene
   root.allow("$comment");  // what the scene shows, for its readers; not part of it either

@@ -24,15 +24,16 @@ SceneNeeds sceneNeeds(const Scene& scene) {
                                    [](double g) { return g != 0; });
   const bool tension = scene.surface_tension > 0 && interfaces;
   const bool initial = scene.velocity.initial.has_value();
+  const bool inflow = !scene.sources.empty();
   needs.prescribed = scene.velocity.prescribed.has_value();
-  needs.solve = !needs.prescribed && (gravity || tension || initial);
+  needs.solve = !needs.prescribed && (gravity || tension || initial || inflow);
   needs.track = interfaces && (needs.prescribed || needs.solve);
   needs.curvature = tension && needs.solve;
   needs.viscous = needs.solve && std::any_of(scene.phases.begin(), scene.phases.end(),
                                              [](const Phase& p) { return p.viscosity > 0; });
   for (const auto& [on, what] :
        {std::pair{gravity, "gravity"}, std::pair{tension, "surface tension"},
-        std::pair{initial, "/velocity/initial"}})
+        std::pair{initial, "/velocity/initial"}, std::pair{inflow, "/sources"}})
     if (on) needs.drivers += (needs.drivers.empty() ? "" : " and ") + std::string(what);
   return needs;
 }
@@ -122,6 +123,10 @@ struct StageRow {
 
 // The pipeline, in order: one row per StageId.
 const StageRow kStages[] = {
+    {StageId::kLiquidSources, "liquid_sources",
+     [](StageId, const Scene& s, const SceneNeeds&) -> std::string {
+       return s.sources.empty() ? "" : "/sources pour liquid in";
+     }},
     {StageId::kPrescribedVelocity, "prescribed_velocity",
      [](StageId, const Scene&, const SceneNeeds& n) -> std::string {
        return n.prescribed ? "u_G from /velocity/prescribed at t + dt/2" : "";

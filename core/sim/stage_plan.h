@@ -13,6 +13,7 @@ namespace bubblesim {
 
 // In pipeline order (docs/method.md §5).
 enum class StageId {
+  kLiquidSources,
   kPrescribedVelocity,
   kAdvectInterfaces,
   kRedistance,

@@ -8,6 +8,7 @@
 #include "core/sim/simulation.h"
 #include "core/sim/state_bytes.h"
 #include "core/sim/time_step_limits.h"
+#include "cpu/sources/nozzle.h"
 
 namespace bubblesim {
 
@@ -23,8 +24,13 @@ TimeStepLimit Projection<D>::limit(const SimState<D>& state) const {
   double g2 = 0.0;
   for (int a = 0; a < D; ++a) g2 += scene_.gravity[a] * scene_.gravity[a];
   const double dx = state.grid.dx();
-  const TimeStepLimit advective = advectiveLimit(
-      scene_.time.cfl, dx, speedBound(state.velocity) + std::sqrt(std::sqrt(g2) * dx));
+  // A source pours at its speed from the substep it starts in, before u_G holds it.
+  double inflow = 0.0;
+  for (const SourceSpec& source : scene_.sources)
+    if (cpu::pours(source, state.time)) inflow = std::max(inflow, source.speed);
+  const double speed = std::max(speedBound(state.velocity), inflow);
+  const TimeStepLimit advective =
+      advectiveLimit(scene_.time.cfl, dx, speed + std::sqrt(std::sqrt(g2) * dx));
   const TimeStepLimit capillary =
       capillaryLimit(state.interfaces.table, scene_.surface_tension, dx);
   return capillary.dt < advective.dt ? capillary : advective;
@@ -57,7 +63,7 @@ void Projection<D>::resizeWorkspace(const SimState<D>& state) {
 }
 
 // Gravity, closed walls, face coefficients w_f = 1/ρ_f and the jumps k·γ·κ on interface faces
-// (k = 2 on a gas–gas film: two surfaces).
+// (k = 2 on a gas–gas film: two surfaces); then the pouring sources' nozzles.
 template <int D>
 void Projection<D>::addGravityAndSetFaces(SimState<D>& state, double dt) {
   const Grid<D>& grid = state.grid;
@@ -93,6 +99,17 @@ void Projection<D>::addGravityAndSetFaces(SimState<D>& state, double dt) {
                                          state.interface_curvature.component(a)[f]);
       }
     }
+  }
+  // A pouring nozzle is a body the liquid moves through at the inflow speed: its faces are
+  // prescribed (w_f = 0), its cells isolated, and the flux leaves through its far end.
+  for (const SourceSpec& source : scene_.sources) {
+    if (!cpu::pours(source, state.time)) continue;
+    cpu::nozzleOf<D>(source, grid).forEachFace(grid, [&](int a, const Index<D>& face, float v) {
+      const std::size_t f = grid.faceLinear(a, face);
+      state.velocity.component(a)[f] = v;
+      weight_[a][f] = 0.0f;
+      jump_[a][f] = 0.0f;
+    });
   }
 }
 

@@ -95,6 +95,11 @@ def base_3d():
     }
 
 
+# A jet that base_3d accepts: water poured into its bath through the open top (dx = 1/8).
+SOURCE = {"name": "jet", "region": "bath", "side": "y+", "centre": [0.5, 0.5], "radius": 0.25,
+          "speed": 1}
+
+
 def edit(base, *changes):
     """A copy of base() with changes applied: (pointer, value) sets, (pointer,) deletes."""
     doc = copy.deepcopy(base())
@@ -193,6 +198,15 @@ BAD_DOCUMENTS = [
      "/emitters/0/start: must be within [0, 1e+09]"),
     ("emitter_unknown_key", edit(base_2d, ("/emitters", [dict(EMITTER, size=1)])),
      '/emitters/0/size: unknown key "size"'),
+    ("source_speed_0", edit(base_3d, ("/sources", [dict(SOURCE, speed=0)])),
+     "/sources/0/speed: must be within (0, 1e+06]"),
+    ("source_without_side", edit(base_3d, ("/sources", [{k: v for k, v in SOURCE.items()
+                                                          if k != "side"}])),
+     '/sources/0: missing required key "side"'),
+    ("source_side_misspelt", edit(base_3d, ("/sources", [dict(SOURCE, side="top")])),
+     "/sources/0/side"),
+    ("source_unknown_key", edit(base_3d, ("/sources", [dict(SOURCE, velocity=1)])),
+     '/sources/0/velocity: unknown key "velocity"'),
     ("event_without_frame", edit(base_2d, ("/events", [{"merge": ["bubble", "water"]}])),
      '/events/0: missing required key "frame"'),
     ("event_frame_0", edit(base_2d, ("/events", [{"frame": 0, "merge": ["a", "b"]}])),
@@ -247,6 +261,9 @@ GOOD_DOCUMENTS = [
     ("emitter_of_a_radius_range_on_a_line", edit(base_2d, ("/emitters", [
         dict(EMITTER, radius=[0.07, 0.09], box={"min": [0.3, 0.2], "max": [0.7, 0.2]},
              start=0.5, stop=1.0)]))),
+    ("source", edit(base_3d, ("/sources", [SOURCE]))),
+    ("source_from_a_side_for_a_while", edit(base_3d, ("/sources", [
+        dict(SOURCE, side="x-", centre=[1.0, 0.5], start=0.01, stop=0.05)]))),
     ("comment_lines", edit(base_2d, ("/$comment", ["line one", "line two"]))),
     ("every_top_level_key", edit(base_2d, ("/$schema", "x.json"), ("/name", "a.b-c_D9"), ("/seed", 0),
                                  ("/gravity", [0, 0]), ("/surface_tension", 0),

@@ -279,6 +279,78 @@ TEST(TestSceneParser, AnEmitterIntoAPoolOfWaterPlansTheTrackerAndTheEmission) {
                        "interface_curvature", "advect_velocity", "projection"}));
 }
 
+// A jet (dx = 1/16) pouring down through the top of bathScene3D's box, whose top is open.
+json withSource(const json& changes) {
+  json doc = testing::bathScene3D();
+  doc["boundary"] = {{"y+", "open"}};
+  json s = json::parse(R"({"name": "jet", "region": "bath", "side": "y+",
+                           "centre": [0.5, 0.25], "radius": 0.1, "speed": 2})");
+  s.merge_patch(changes);
+  doc["sources"] = json::array({s});
+  return doc;
+}
+
+TEST(TestSceneParser, ASourceIsParsedWithItsDefaults) {
+  const Scene scene = parseScene(withSource(json::object()), "t");
+  ASSERT_EQ(scene.sources.size(), 1u);
+  const SourceSpec& s = scene.sources[0];
+  EXPECT_EQ(s.name, "jet");
+  EXPECT_EQ(s.region, 1);
+  EXPECT_EQ(s.axis, 1);
+  EXPECT_EQ(s.side, 1);
+  EXPECT_EQ(s.centre[0], 0.5);
+  EXPECT_EQ(s.centre[1], 2.0);  // on the top side
+  EXPECT_EQ(s.centre[2], 0.25);
+  EXPECT_EQ(s.radius, 0.1);
+  EXPECT_EQ(s.speed, 2.0);
+  EXPECT_EQ(s.start, 0.0);
+  EXPECT_EQ(s.stop, 2.0);  // 48 frames at 24 fps
+  EXPECT_EQ(scene.resolved.at("/sources/0/stop"_json_pointer), 2.0);
+  std::vector<std::string> names;
+  for (const PlannedStage& p : planStages(scene)) names.push_back(p.name);
+  EXPECT_EQ(names.front(), "liquid_sources");
+  // Absent, the key stays out of the resolved scene: scenes without sources hash as before.
+  EXPECT_FALSE(parseScene(testing::bathScene3D(), "t").resolved.contains("sources"));
+}
+
+TEST(TestSceneParser, ASourceThatCannotWorkIsAnErrorAtItsKey) {
+  const std::pair<json, std::string> cases[] = {
+      {{{"region", "air"}}, "/sources/0/region"},          // the ambient: no region of /regions
+      {{{"region", "sea"}}, "/sources/0/region"},          // no such region
+      {{{"name", "my jet"}}, "/sources/0/name"},           // not portable
+      {{{"side", "w+"}}, "/sources/0/side"},               // no such side
+      {{{"centre", {0.5}}}, "/sources/0/centre"},          // two coordinates on a side of a box
+      {{{"centre", {0.95, 0.5}}}, "/sources/0/centre/0"},  // the disk leaves the side
+      {{{"centre", {0.5, 0.12}}}, "/sources/0/centre/1"},  // within a cell of the edge
+      {{{"radius", 0.05}}, "/sources/0/radius"},           // under one cell
+      {{{"speed", 0}}, "/sources/0/speed"},
+      {{{"start", 1}, {"stop", 0.5}}, "/sources/0/stop"},
+      {{{"start", 3}}, "/sources/0/start"},  // after the run's end (2 s), with no stop given
+      {{{"size", 1}}, "/sources/0/size"},
+  };
+  for (const auto& [changes, pointer] : cases)
+    EXPECT_EQ(errorPointer(withSource(changes)), pointer) << changes.dump();
+  json twice = withSource(json::object());
+  twice["sources"].push_back(twice["sources"][0]);
+  EXPECT_EQ(errorPointer(twice), "/sources/1/name");
+  json gas = withSource(json::object());
+  gas["regions"].push_back(json::parse(R"({"name": "b", "phase": "air",
+      "shape": {"type": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.2}})"));
+  gas["sources"][0]["region"] = "b";
+  EXPECT_EQ(errorPointer(gas), "/sources/0/region");
+  json closed = withSource(json::object());
+  closed.erase("boundary");
+  EXPECT_EQ(errorPointer(closed), "/sources/0");
+  EXPECT_NE(errorText(closed).find("closed box"), std::string::npos);
+  json flat = withSource({{"side", "z-"}, {"centre", {0.5}}});
+  flat["dimension"] = 2;
+  flat["domain"] = {{"size", {1, 2}}, {"resolution", 16}};
+  flat["regions"][0]["shape"] = {{"type", "halfspace"}, {"point", {0, 1}}, {"normal", {0, 1}}};
+  EXPECT_EQ(errorPointer(flat), "/sources/0/side");
+  flat["sources"][0]["side"] = "y+";
+  EXPECT_EQ(errorPointer(flat), "");
+}
+
 // /events: two region names of the scene, a frame of the run; sorted by frame.
 TEST(TestSceneParser, EventsNameRegionsAndFramesOfTheScene) {
   json doc = bubbleScene2D();
