@@ -11,6 +11,9 @@
   bubbles rise and keep their volume within the paper's 0.5%.
 - configs/paper/rising_bubbles_3d.json at 32 x 48 x 32 with bubbles of 1.6-2.2 cells, 3 frames:
   the emitter releases spheres in 3D, each a region, and the tank gives up what each takes.
+- configs/paper/jet_on_bubbles_3d.json at 48^3 (jets of 1.2 cells), 3 frames: its four sources
+  pour at their patches' flux, the tank holds what came in, and the floating bubbles keep their
+  volume within the paper's 0.5%.
 - configs/bench/many_bubbles_2d.json: one substep fills a pool with 1835 bubbles, each a region;
   the run goes on, and the interfaces' memory follows the bubbles, not regions x cells.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
@@ -189,6 +192,35 @@ class RisingBubblesScene(unittest.TestCase):
             self.assertGreater(e["volumes"][0], 0.9 * 4 / 3 * math.pi * 0.05 ** 3)
             self.assertLess(e["volumes"][0], 1.1 * 4 / 3 * math.pi * 0.07 ** 3)
             self.assertLess(abs(last[f"nozzle.{n}"]["volume"] / e["volumes"][0] - 1), 0.01)
+
+
+class JetOnBubblesScene(unittest.TestCase):
+    def test_the_jets_pour_into_the_tank_and_the_bubbles_keep_their_volume(self):
+        with tempfile.TemporaryDirectory(prefix="bubblesim_jets_") as out:
+            report = run("jet_on_bubbles_3d.json", 3, out, "/domain/resolution=48",
+                         folder=PAPER)
+        self.assertEqual(report["status"], "complete")
+        frames = [{r["name"]: r for r in f["regions"]} for f in report["frames"]]
+        added = [f["diagnostics"]["liquid_sources.volume_added"] for f in report["frames"]]
+        tank = [f["tank"]["volume"] for f in frames]
+        bubbles = [n for n in frames[0] if n != "tank" and frames[0][n]["phase"] == "gas"
+                   and n != "sky"]
+        drift = {n: frames[-1][n]["volume"] / frames[0][n]["volume"] - 1 for n in bubbles}
+        print("jets on bubbles 48^3: poured " + " ".join(f"{a:.6f}" for a in added)
+              + "; tank " + " ".join(f"{v:.6f}" for v in tank)
+              + "; bubbles since frame 1 " + " ".join(f"{d:+.3%}" for d in drift.values()))
+        # From frame 2 on every substep carries the patches' flux: the same each frame, near
+        # four disks of radius 0.025 at 1 m/s for 1/24 s (5 faces of (1/48)^2 each here).
+        per_frame = 4 * math.pi * 0.025 ** 2 / 24
+        self.assertAlmostEqual(added[2] - added[1], added[1] - added[0], delta=1e-12)
+        self.assertAlmostEqual(added[2] - added[1], per_frame, delta=0.15 * per_frame)
+        # The tank holds what came in (levelset with its volume correction), to 2% of it.
+        # Measured when written (2-core VM): +0.000725 for +0.000723.
+        self.assertAlmostEqual(tank[2] - tank[0], added[2] - added[0],
+                               delta=0.02 * (added[2] - added[0]))
+        self.assertEqual(len(bubbles), 13)
+        for n, d in drift.items():  # measured when written: within 0.07%
+            self.assertLess(abs(d), 0.005, n)
 
 
 class ManyBubbles(unittest.TestCase):
