@@ -49,7 +49,8 @@ add_executable(bubblesim_validation_tests
   validation/test_spray_and_volume.cpp
   validation/test_topology.cpp
   validation/test_emitters.cpp
-  validation/test_liquid_sources.cpp)
+  validation/test_liquid_sources.cpp
+  validation/test_region_parallel.cpp)
 target_link_libraries(bubblesim_validation_tests PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_core
                                                          GTest::gtest_main bubblesim_warnings)
 target_compile_definitions(bubblesim_validation_tests PRIVATE

@@ -48,6 +48,7 @@
 #include "cpu/tracking/level_set_sampling.h"
 #include "cpu/tracking/mls_surface.h"
 #include "cpu/tracking/mlsls_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 namespace {
@@ -284,14 +285,19 @@ void GridToParticle<D>::run(SimState<D>& state, double) {
   InterfaceState<D>& in = state.interfaces;
   CorrectionCounts total;
   state.particle_curvature.resize(fit_curvatures_ ? in.phi.size() : 0);
-  for (std::size_t id = 0; id < in.phi.size(); ++id) {
-    const bool fitted =
-        state.particle_own_fit_substep == state.substep && id < state.particle_own_fit.size();
-    const CorrectionCounts c =
-        correctParticles(in.phi[id], state.grid, this->settings_, static_cast<int>(id),
-                         static_cast<std::uint64_t>(state.substep) + 1, state.particles[id],
-                         fit_curvatures_ ? &state.particle_curvature[id] : nullptr,
-                         fitted ? &state.particle_own_fit[id] : nullptr);
+  std::vector<CorrectionCounts> counts(in.phi.size());
+  forEachRegion(
+      in.phi.size(), [&](std::size_t id) { return state.particles[id].size(); },
+      [&](std::size_t id) {
+        const bool fitted =
+            state.particle_own_fit_substep == state.substep && id < state.particle_own_fit.size();
+        counts[id] =
+            correctParticles(in.phi[id], state.grid, this->settings_, static_cast<int>(id),
+                             static_cast<std::uint64_t>(state.substep) + 1, state.particles[id],
+                             fit_curvatures_ ? &state.particle_curvature[id] : nullptr,
+                             fitted ? &state.particle_own_fit[id] : nullptr);
+      });
+  for (const CorrectionCounts& c : counts) {
     total.reseeded_cells += c.reseeded_cells;
     total.removed += c.removed;
     total.spray_removed += c.spray_removed;

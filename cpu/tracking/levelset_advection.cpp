@@ -7,6 +7,7 @@
 #include "core/flow/mac_interpolation.h"
 #include "core/flow/views_of.h"
 #include "cpu/tracking/levelset_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 namespace {
@@ -54,43 +55,46 @@ void LevelSetAdvection<D>::run(SimState<D>& state, double dt) {
   const double travel = state.velocity.maxAbsComponent() * std::sqrt(double(D)) * cfl;
   const int margin = static_cast<int>(std::ceil(travel)) + 2;
   InterfaceState<D>& interfaces = state.interfaces;
-  for (std::size_t id = 0; id < interfaces.phi.size(); ++id) {
-    const RegionalLevelSet<D>& old = interfaces.phi[id];
-    Index<D> lo = old.lo(), hi = old.hi();
-    if (id != 0) followingBox(old, grid, margin, lo, hi);  // the ambient spans the domain
-    // The box keeps at least two cells of +band beyond the band, so sampling clamped to its
-    // edge reads "far outside" there (and extrapolates only at the domain's walls).
-    const Lattice before = boxLattice(grid, old);
-    RegionalLevelSet<D> forward(grid, lo, hi, interfaces.band);
-    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(forward.storedCells());
-    auto coordinate = [&](std::size_t n, double g[3]) {
-      const Index<D> c = forward.cellAt(n);
-      g[0] = g[1] = g[2] = 0.5;
-      for (int a = 0; a < D; ++a) g[a] = c[a] + 0.5;
-    };
+  forEachRegion(
+      interfaces.phi.size(), [&](std::size_t id) { return interfaces.phi[id].storedCells(); },
+      [&](std::size_t id) {
+        const RegionalLevelSet<D>& old = interfaces.phi[id];
+        Index<D> lo = old.lo(), hi = old.hi();
+        if (id != 0) followingBox(old, grid, margin, lo, hi);  // the ambient spans the domain
+        // The box keeps at least two cells of +band beyond the band, so sampling clamped to its
+        // edge reads "far outside" there (and extrapolates only at the domain's walls).
+        const Lattice before = boxLattice(grid, old);
+        RegionalLevelSet<D> forward(grid, lo, hi, interfaces.band);
+        const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(forward.storedCells());
+        auto coordinate = [&](std::size_t n, double g[3]) {
+          const Index<D> c = forward.cellAt(n);
+          g[0] = g[1] = g[2] = 0.5;
+          for (int a = 0; a < D; ++a) g[a] = c[a] + 0.5;
+        };
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t n = 0; n < count; ++n) {
-      double g[3];
-      coordinate(static_cast<std::size_t>(n), g);
-      forward.setStored(static_cast<std::size_t>(n), semiLagrangianValue(vel, before, g, cfl));
-    }
-    if (scheme_ == AdvectionScheme::kMacCormack) {
-      // Selle et al. 2008: φ^ + (φ − φ~)/2, clamped to the values the forward step blended.
-      RegionalLevelSet<D> corrected(grid, lo, hi, interfaces.band);
-      const Lattice ahead = boxLattice(grid, forward);
+        for (std::ptrdiff_t n = 0; n < count; ++n) {
+          double g[3];
+          coordinate(static_cast<std::size_t>(n), g);
+          forward.setStored(static_cast<std::size_t>(n), semiLagrangianValue(vel, before, g, cfl));
+        }
+        if (scheme_ == AdvectionScheme::kMacCormack) {
+          // Selle et al. 2008: φ^ + (φ − φ~)/2, clamped to the values the forward step blended.
+          RegionalLevelSet<D> corrected(grid, lo, hi, interfaces.band);
+          const Lattice ahead = boxLattice(grid, forward);
 #pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t n = 0; n < count; ++n) {
-        double g[3];
-        coordinate(static_cast<std::size_t>(n), g);
-        const double here = old.value(forward.cellAt(static_cast<std::size_t>(n)));
-        corrected.setStored(static_cast<std::size_t>(n),
-                            macCormackCorrected(vel, before, ahead, here, forward.data()[n], g, cfl));
-      }
-      interfaces.phi[id] = std::move(corrected);
-    } else {
-      interfaces.phi[id] = std::move(forward);
-    }
-  }
+          for (std::ptrdiff_t n = 0; n < count; ++n) {
+            double g[3];
+            coordinate(static_cast<std::size_t>(n), g);
+            const double here = old.value(forward.cellAt(static_cast<std::size_t>(n)));
+            corrected.setStored(
+                static_cast<std::size_t>(n),
+                macCormackCorrected(vel, before, ahead, here, forward.data()[n], g, cfl));
+          }
+          interfaces.phi[id] = std::move(corrected);
+        } else {
+          interfaces.phi[id] = std::move(forward);
+        }
+      });
 }
 
 template class LevelSetAdvection<2>;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cpu/tracking/levelset_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 namespace {
@@ -36,7 +37,9 @@ constexpr int kCorrectionPasses = 3;
 template <int D>
 void LevelSetRedistance<D>::run(SimState<D>& state, double) {
   InterfaceState<D>& in = state.interfaces;
-  for (RegionalLevelSet<D>& phi : in.phi) redistance(phi, state.grid);
+  forEachRegion(
+      in.phi.size(), [&](std::size_t id) { return in.phi[id].storedCells(); },
+      [&](std::size_t id) { redistance(in.phi[id], state.grid); });
   projectOverlapsAndRebuild(in);
   if (!volume_correction_) return;
   double largest_shift = 0.0;

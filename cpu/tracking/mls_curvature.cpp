@@ -22,6 +22,7 @@
 #include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/mls_surface.h"
 #include "cpu/tracking/mlsls_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 namespace {
@@ -59,8 +60,12 @@ std::vector<InterfaceFace<D>> interfaceFaces(const Grid<D>& grid, const Interfac
         const int a = in.chi(lo), b = in.chi(hi);
         if (a == b) continue;
         const double theta = interfaceFraction(in.phi_global(lo), in.phi_global(hi));
-        mine.push_back({axis, f, lo, hi,
-                        (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi), {a, b}});
+        mine.push_back({axis,
+                        f,
+                        lo,
+                        hi,
+                        (1 - theta) * grid.cellCenter(lo) + theta * grid.cellCenter(hi),
+                        {a, b}});
       }
     }
     for (const auto& range : ranges) faces.insert(faces.end(), range.begin(), range.end());
@@ -88,34 +93,40 @@ void MlsCurvature<D>::run(SimState<D>& state, double) {
   }
   // Each particle's curvature: its own circle-consistent fit, at itself (regions on a face only),
   // as grid_to_particle fitted it this substep, else fitted here.
-  std::vector<NeighbourGrid<D>> bins;
-  bins.reserve(state.particles.size());
-  std::vector<std::vector<double>> own(state.particles.size());
+  const std::size_t regions = state.particles.size();
+  std::vector<NeighbourGrid<D>> bins(regions);
+  std::vector<std::vector<double>> own(regions);
   const double r_mls = this->settings_.mls_radius * dx;
   const bool fitted = state.particle_curvature_substep == state.substep &&
-                      state.particle_curvature.size() == state.particles.size();
-  std::size_t reused = 0;
-  for (std::size_t region = 0; region < state.particles.size(); ++region) {
-    const ParticleSet<D>& set = state.particles[region];
-    static const std::vector<Vec<D>> kNone;  // NeighbourGrid keeps a pointer to its positions
-    bins.emplace_back(grid, touched[region] ? set.position : kNone);
-    if (!touched[region]) continue;
-    if (fitted && state.particle_curvature[region].size() == set.size())
-      own[region].swap(state.particle_curvature[region]);
-    else
-      own[region].assign(set.size(), std::numeric_limits<double>::quiet_NaN());
+                      state.particle_curvature.size() == regions;
+  std::vector<std::size_t> reused_in(regions, 0);
+  forEachRegion(
+      regions,
+      [&](std::size_t region) { return touched[region] ? state.particles[region].size() : 0; },
+      [&](std::size_t region) {
+        if (!touched[region]) return;
+        const ParticleSet<D>& set = state.particles[region];
+        bins[region] = NeighbourGrid<D>(grid, set.position);
+        if (fitted && state.particle_curvature[region].size() == set.size())
+          own[region].swap(state.particle_curvature[region]);
+        else
+          own[region].assign(set.size(), std::numeric_limits<double>::quiet_NaN());
+        std::size_t reused = 0;
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : reused)
-    for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(set.size()); ++p) {
-      const std::size_t q = static_cast<std::size_t>(p);
-      if (!std::isnan(own[region][q])) {
-        ++reused;
-        continue;
-      }
-      const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsExtent::kPoints);
-      own[region][q] =
-          projectOntoMls(fit, set.position[q], MlsModel::kCircleConsistent).curvature;
-    }
-  }
+        for (std::ptrdiff_t p = 0; p < static_cast<std::ptrdiff_t>(set.size()); ++p) {
+          const std::size_t q = static_cast<std::size_t>(p);
+          if (!std::isnan(own[region][q])) {
+            ++reused;
+            continue;
+          }
+          const MlsFit<D> fit = fitMls(set, bins[region], q, r_mls, dx, MlsExtent::kPoints);
+          own[region][q] =
+              projectOntoMls(fit, set.position[q], MlsModel::kCircleConsistent).curvature;
+        }
+        reused_in[region] = reused;
+      });
+  std::size_t reused = 0;
+  for (std::size_t n : reused_in) reused += n;
   state.particle_curvature_substep = -1;  // consumed
 
   const double r_avg = dx;

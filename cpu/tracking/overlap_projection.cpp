@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cpu/tracking/levelset_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 
@@ -32,16 +33,18 @@ void projectOverlapsAndRebuild(InterfaceState<D>& interfaces) {
       }
     }
   }
-  for (std::size_t id = 0; id < interfaces.phi.size(); ++id) {
-    RegionalLevelSet<D>& phi = interfaces.phi[id];
-    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(phi.storedCells());
+  forEachRegion(
+      interfaces.phi.size(), [&](std::size_t id) { return interfaces.phi[id].storedCells(); },
+      [&](std::size_t id) {
+        RegionalLevelSet<D>& phi = interfaces.phi[id];
+        const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(phi.storedCells());
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t s = 0; s < count; ++s) {
-      const std::size_t cell = grid.cellLinear(phi.cellAt(static_cast<std::size_t>(s)));
-      const float shift = 0.5f * (smallest[cell] + second[cell]);
-      phi.setStored(static_cast<std::size_t>(s), phi.data()[s] - shift);
-    }
-  }
+        for (std::ptrdiff_t s = 0; s < count; ++s) {
+          const std::size_t cell = grid.cellLinear(phi.cellAt(static_cast<std::size_t>(s)));
+          const float shift = 0.5f * (smallest[cell] + second[cell]);
+          phi.setStored(static_cast<std::size_t>(s), phi.data()[s] - shift);
+        }
+      });
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(cells); ++s) {
     interfaces.chi[static_cast<std::size_t>(s)] = owner[s];

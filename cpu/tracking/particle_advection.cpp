@@ -10,6 +10,7 @@
 #include "core/flow/mac_interpolation.h"
 #include "core/flow/views_of.h"
 #include "cpu/tracking/mlsls_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 namespace {
@@ -87,27 +88,30 @@ template <int D>
 void ParticleAdvection<D>::run(SimState<D>& state, double dt) {
   const ConstMacView u = constView(state.velocity);
   const double h = 0.5 * state.grid.dx();
-  for (ParticleSet<D>& set : state.particles) {
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(set.size());
+  forEachRegion(
+      state.particles.size(), [&](std::size_t id) { return state.particles[id].size(); },
+      [&](std::size_t id) {
+        ParticleSet<D>& set = state.particles[id];
+        const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(set.size());
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t p = 0; p < n; ++p) {
-      Vec<D>& x = set.position[static_cast<std::size_t>(p)];
-      Vec<D>& normal = set.normal[static_cast<std::size_t>(p)];
-      // (∇u)ᵀn at the start point: column b holds ∂u/∂x_b.
-      Vec<D> gradient_n;
-      for (int b = 0; b < D; ++b) {
-        Vec<D> offset = Vec<D>::Zero();
-        offset[b] = h;
-        gradient_n[b] =
-            (velocityAt<D>(u, x + offset) - velocityAt<D>(u, x - offset)).dot(normal) / (2 * h);
-      }
-      const Vec<D> x1 = x + dt * velocityAt<D>(u, x);
-      const Vec<D> x2 = 0.75 * x + 0.25 * (x1 + dt * velocityAt<D>(u, x1));
-      x = x / 3.0 + 2.0 / 3.0 * (x2 + dt * velocityAt<D>(u, x2));
-      const Vec<D> turned = normal - dt * gradient_n;
-      if (turned.squaredNorm() > 0) normal = turned.normalized();
-    }
-  }
+        for (std::ptrdiff_t p = 0; p < n; ++p) {
+          Vec<D>& x = set.position[static_cast<std::size_t>(p)];
+          Vec<D>& normal = set.normal[static_cast<std::size_t>(p)];
+          // (∇u)ᵀn at the start point: column b holds ∂u/∂x_b.
+          Vec<D> gradient_n;
+          for (int b = 0; b < D; ++b) {
+            Vec<D> offset = Vec<D>::Zero();
+            offset[b] = h;
+            gradient_n[b] =
+                (velocityAt<D>(u, x + offset) - velocityAt<D>(u, x - offset)).dot(normal) / (2 * h);
+          }
+          const Vec<D> x1 = x + dt * velocityAt<D>(u, x);
+          const Vec<D> x2 = 0.75 * x + 0.25 * (x1 + dt * velocityAt<D>(u, x1));
+          x = x / 3.0 + 2.0 / 3.0 * (x2 + dt * velocityAt<D>(u, x2));
+          const Vec<D> turned = normal - dt * gradient_n;
+          if (turned.squaredNorm() > 0) normal = turned.normalized();
+        }
+      });
 }
 
 template class ParticleAdvection<2>;

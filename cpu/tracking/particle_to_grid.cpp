@@ -15,6 +15,7 @@
 #include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/mls_surface.h"
 #include "cpu/tracking/mlsls_tracker.h"
+#include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
 namespace {
@@ -367,12 +368,18 @@ void ParticleToGrid<D>::run(SimState<D>& state, double dt) {
   InterfaceState<D>& in = state.interfaces;
   std::size_t particles = 0, band_cells = 0, fallbacks = 0;
   state.particle_own_fit.resize(in.phi.size());
+  std::vector<std::size_t> region_fallbacks(in.phi.size(), 0);
+  forEachRegion(
+      in.phi.size(), [&](std::size_t id) { return state.particles[id].size(); },
+      [&](std::size_t id) {
+        RegionalLevelSet<D> rebuilt;
+        region_fallbacks[id] =
+            reconstructLevelSet(state.particles[id], state.grid, in.band, this->settings_, id == 0,
+                                in.phi[id], rebuilt, &travel, &state.particle_own_fit[id]);
+        in.phi[id] = std::move(rebuilt);
+      });
   for (std::size_t id = 0; id < in.phi.size(); ++id) {
-    RegionalLevelSet<D> rebuilt;
-    fallbacks +=
-        reconstructLevelSet(state.particles[id], state.grid, in.band, this->settings_, id == 0,
-                            in.phi[id], rebuilt, &travel, &state.particle_own_fit[id]);
-    in.phi[id] = std::move(rebuilt);
+    fallbacks += region_fallbacks[id];
     particles += state.particles[id].size();
   }
   state.particle_own_fit_substep = state.substep;
