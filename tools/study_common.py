@@ -111,3 +111,22 @@ def run_study_scene(binary, scene, out, tracker, resolution, last_frame, threads
     except (OSError, ValueError):
         report = {"frames": []}
     return failure, wall, report
+
+
+def frame_rows_study(scene, resolution_text, rows_of):
+    """A study for run_variant_study: runs `scene` at resolution_text(resolution) and returns
+    rows_of(report, frames, common), each row with the run's wall seconds, and a row of its own
+    for a run that failed (measured on the frames it wrote)."""
+    def study(binary, tracker, resolution, frames, threads, sets, folder, variant="base"):
+        out = os.path.join(folder, f"{variant}_{tracker}_{resolution}")
+        failure, wall, report = run_study_scene(binary, scene, out, tracker,
+                                                resolution_text(resolution), max(frames),
+                                                threads, sets)
+        common = {"variant": variant, "tracker": tracker, "resolution": resolution}
+        rows = rows_of(report, frames, common)
+        for r in rows:
+            r["wall_s"] = f"{wall:.1f}"
+        if failure:
+            rows.append(dict(common, status=failure, wall_s=f"{wall:.1f}"))
+        return rows
+    return study

@@ -22,7 +22,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from study_common import (add_variant_study_arguments, family_volumes,  # noqa: E402
-                          run_study_scene, run_variant_study, write_study_table)
+                          frame_rows_study, run_variant_study, write_study_table)
 
 SCENE = os.path.join(os.path.dirname(HERE), "configs", "paper", "rising_bubbles_2d.json")
 TANK = 1.2  # the scene's tank: [0, 1] x [0, 1.2]
@@ -50,18 +50,7 @@ def rows_of(report, frames, common):
     return rows
 
 
-def study(binary, tracker, resolution, frames, threads, sets, folder, variant="base"):
-    out = os.path.join(folder, f"{variant}_{tracker}_{resolution}")
-    failure, wall, report = run_study_scene(binary, SCENE, out, tracker,
-                                            f"[{resolution},{resolution * 3 // 2}]", max(frames),
-                                            threads, sets)
-    common = {"variant": variant, "tracker": tracker, "resolution": resolution}
-    rows = rows_of(report, frames, common)
-    for r in rows:
-        r["wall_s"] = f"{wall:.1f}"
-    if failure:
-        rows.append(dict(common, status=failure, wall_s=f"{wall:.1f}"))
-    return rows
+study = frame_rows_study(SCENE, lambda r: f"[{r},{r * 3 // 2}]", rows_of)
 
 
 def main():
