@@ -3,8 +3,9 @@
 # the flow benchmarks, the particle-stage benchmark and the default scene on both backends.
 # $OUT gets all.log, the benchmark CSVs and the run reports (the device tool returns at most 8
 # files).
-# Usage there: bash tools/device_run.sh [quick]   (with .device/bundle.tar.gz carried along);
-# quick stops after the twin tests, the backend test, the benchmarks and Hysing 1/40.
+# Usage there: bash tools/device_run.sh [quick|regions]   (with .device/bundle.tar.gz carried
+# along); quick stops after the twin tests, the backend test, the benchmarks and Hysing 1/40;
+# regions runs only the region-count benchmark and the jets scene.
 set -uo pipefail
 out=${OUT:-/tmp/out}
 mkdir -p "$out" /tmp/b
@@ -15,6 +16,28 @@ log="$out/all.log"
 exec > >(tee -a "$log") 2>&1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv
 ldd "$bin/bubblesim" | grep "not found"
+
+# regions: issue #17's cost against region count on the 16 cores (tools/bench_region_count.py)
+# and the paper's jets at 128^3 for 9 substeps on both backends, instead of the runs below.
+if [[ ${1:-} == regions ]]; then
+  for threads in 16 1; do
+    echo "== bench_region_count, mlsls, $threads threads"
+    timeout 200 python3 tools/bench_region_count.py "$bin/bubblesim" --threads "$threads" \
+      --out "$out/region_count_mlsls_${threads}t.csv" 2>&1
+  done
+  echo "== bench_region_count, levelset, 16 threads"
+  timeout 100 python3 tools/bench_region_count.py "$bin/bubblesim" --threads 16 \
+    --tracker levelset --out "$out/region_count_levelset_16t.csv" 2>&1
+  # Short frames (fps 480: 3 substeps each, the capillary limit's) for a timing of the step.
+  for backend in cuda cpu; do
+    echo "== jet_on_bubbles_3d 128^3, 3 frames at fps 480, --backend $backend, 16 threads"
+    timeout 150 "$bin/bubblesim" run configs/paper/jet_on_bubbles_3d.json --backend "$backend" \
+      --threads 16 --set /time/fps=480 --set /time/frames=3 --frames 3-3 \
+      --out "/tmp/jets_$backend" 2>&1 | tail -2
+    python3 tools/stage_seconds.py "/tmp/jets_$backend/report.json" --skip-first 2>&1
+  done
+  exit 0
+fi
 
 for t in test_poisson_mgpcg_gpu test_advection_gpu test_viscosity_cg_gpu; do
   echo "== $t"
