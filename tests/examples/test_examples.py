@@ -14,7 +14,7 @@
 - configs/paper/jet_on_bubbles_3d.json at 48^3 (jets of 1.2 cells), 3 frames: its four sources
   pour at their patches' flux, the tank holds what came in, and the floating bubbles keep their
   volume within the paper's 0.5%.
-- configs/bench/many_bubbles_2d.json: one substep fills a pool with 1835 bubbles, each a region;
+- configs/bench/many_bubbles_2d.json: one substep fills a pool with 2012 bubbles, each a region;
   the run goes on, and the interfaces' memory follows the bubbles, not regions x cells.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
   merges with it (the topology stage, a liquid merge), and the run goes through the impact, which
@@ -224,7 +224,7 @@ class JetOnBubblesScene(unittest.TestCase):
 
 
 class ManyBubbles(unittest.TestCase):
-    def test_nearly_two_thousand_regions_run_in_memory_that_follows_the_interfaces(self):
+    def test_two_thousand_regions_run_in_memory_that_follows_the_interfaces(self):
         bench = os.path.join(ROOT, "configs", "bench")
         with tempfile.TemporaryDirectory(prefix="bubblesim_many_") as out:
             report = run("many_bubbles_2d.json", 2, out, folder=bench)
@@ -236,9 +236,9 @@ class ManyBubbles(unittest.TestCase):
         held = last["memory"]["interface_bytes"]
         print(f"many bubbles: {regions} regions; interfaces {held} bytes "
               f"({held / per_region_grids:.2%} of one grid per region)")
-        # Measured when written (2-core VM): 1855 regions (1854 bubbles and the pool), 2.8 s.
-        self.assertGreater(regions, 1500)
-        self.assertLess(held, 0.05 * per_region_grids)  # measured: 0.31%
+        # Measured (2-core VM, cb4410f): 2040 regions (2039 bubbles and the pool), 0.9 s.
+        self.assertGreater(regions, 2000)
+        self.assertLess(held, 0.05 * per_region_grids)  # measured: 0.29%
 
 
 class DropletExample(unittest.TestCase):
