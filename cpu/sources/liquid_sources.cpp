@@ -21,6 +21,22 @@ void growBox(RegionalLevelSet<D>& phi, const Grid<D>& grid, const Index<D>& lo,
   phi = std::move(grown);
 }
 
+// The region the source feeds: the liquid of its region's phase that holds the nozzle's middle
+// cell on the wall (a falling jet that the split made a region of its own, until it lands and
+// merges back), else what its region is now part of.
+template <int D>
+int fedRegion(const InterfaceState<D>& in, const Grid<D>& grid, const Nozzle<D>& nozzle,
+              int region) {
+  Vec<D> x = nozzle.centre;
+  x[nozzle.axis] += nozzle.inward() * 0.5 * grid.dx();
+  const int there = in.chi(grid.cellContaining(x));
+  const RegionInfo& row = in.table[there];
+  if (there > 0 && row.active() && row.kind == PhaseKind::kLiquid &&
+      row.phase == in.table[region].phase)
+    return there;
+  return in.table.survivorOf(region);
+}
+
 // Removes the particles in the nozzle, near its wall included (height < depth, within a cell
 // outside the wall).
 template <int D>
@@ -41,7 +57,8 @@ LiquidSources<D>::LiquidSources(const Scene& scene, std::optional<MlslsSettings>
       particles_(particles),
       added_(scene.sources.size(), 0.0),
       started_(scene.sources.size(), 0),
-      pouring_(scene.sources.size(), 0) {}
+      pouring_(scene.sources.size(), 0),
+      fed_(scene.sources.size(), 0) {}
 
 template <int D>
 double LiquidSources<D>::fillNozzle(InterfaceState<D>& in, const Grid<D>& grid,
@@ -119,16 +136,18 @@ void LiquidSources<D>::run(SimState<D>& state, double dt) {
     // The interfaces move this substep with u_G as the last projection left it: the patch's
     // flux comes in during this substep where that projection poured (the first substep of a
     // source moves nothing beyond the nozzle; the one after its stop still carries the flux).
+    const int region = fedRegion(state.interfaces, state.grid, nozzle, s.region);
     if (pouring_[i] != 0) volume += nozzle.rate(state.grid) * dt;
     pouring_[i] = pours(s, state.time) ? 1 : 0;
     if (pouring_[i] != 0) {
-      const double filled = fillNozzle(state.interfaces, state.grid, nozzle, s.region);
+      const double filled = fillNozzle(state.interfaces, state.grid, nozzle, region);
       // Counted once, when the source starts: what later fills add back (φ's transport left
       // the wall's cells short) is not inflow, and volume control holds the region to the rest.
       if (started_[i] == 0) volume += filled;
       poured = true;
     }
-    state.interfaces.table[s.region].rest_volume += volume;
+    state.interfaces.table[region].rest_volume += volume;
+    fed_[i] = region;
     added_[i] += volume;
     total += added_[i];
   }
@@ -139,8 +158,7 @@ void LiquidSources<D>::run(SimState<D>& state, double dt) {
       // Seeding draws apart from grid_to_particle's and the emitters'.
       const std::uint64_t draw = (static_cast<std::uint64_t>(state.substep) + 1) |
                                  (static_cast<std::uint64_t>(i) << 40) | (1ull << 62);
-      seedNozzleWall(state, nozzleOf<D>(sources_[i], state.grid), sources_[i].region,
-                     started_[i] == 0, draw);
+      seedNozzleWall(state, nozzleOf<D>(sources_[i], state.grid), fed_[i], started_[i] == 0, draw);
     }
   }
   for (std::size_t i = 0; i < sources_.size(); ++i)

@@ -1,7 +1,8 @@
 // \brief Stage "liquid_sources" (/sources, docs/method.md "Sources: liquid sources"), first in
-// the substep: while a source pours, its nozzle (cpu/sources/nozzle.h) is made part of its
-// liquid region (φ the union with the nozzle's cylinder, the other regions carved away), and the
-// region's rest volume grows by what comes in: the nozzle's content in the first substep, then
+// the substep: while a source pours, its nozzle (cpu/sources/nozzle.h) is made part of the
+// liquid it feeds (its region, or the piece of that liquid at the nozzle: a jet the split made a
+// region of its own) (φ the union with the nozzle's cylinder, the other regions carved away), and
+// the region's rest volume grows by what comes in: the nozzle's content in the first substep, then
 // in each substep whose interfaces move with a velocity a pouring projection left (the
 // projection prescribes the nozzle's faces), what the patch lets in, Σ speed · face area · Δt. With
 // the MLSLS tracker the particles on the nozzle's wall are seeded anew on the exact cylinder (and
@@ -47,6 +48,7 @@ class LiquidSources : public Stage<D> {
   std::vector<double> added_;          // m³ (m² in 2D) per source
   std::vector<std::int64_t> started_;  // 1 once a source has poured
   std::vector<std::int64_t> pouring_;  // 1 where it poured in the last substep
+  std::vector<int> fed_;               // the region each fed this substep
   std::map<std::string, double> diagnostics_;
 };
 

@@ -117,6 +117,29 @@ TEST_P(TestLiquidSources, TheInflowStopsOnTime) {
   EXPECT_EQ(run.frame().diagnostics.at("liquid_sources.volume_added"), added);
 }
 
+// With the split on, the falling jet becomes a region of its own (a split in the first
+// frame); the source then feeds that region, the piece of its liquid at the nozzle, instead of
+// making the tank's liquid there split and merge again every substep.
+TEST_P(TestLiquidSources, AJetMadeARegionByTheSplitIsFedWithoutChurn) {
+  json doc = jetScene(GetParam());
+  doc["method"]["topology"] = {{"split", true}};
+  JetRun run(doc);
+  std::size_t events = 0;
+  double tank = 0.0, jet = 0.0;
+  for (int f = 1; f <= 4; ++f) {
+    events += run.frame().events.size();
+    const int id = run.table().find("tank.1");
+    ASSERT_GT(id, 1) << "frame " << f;
+    if (f > 1) {
+      EXPECT_EQ(run.table()[1].rest_volume, tank) << "frame " << f;
+      EXPECT_NEAR(run.table()[id].rest_volume - jet, kSpeed * kPatchWidth / 24, 1e-12);
+    }
+    tank = run.table()[1].rest_volume;
+    jet = run.table()[id].rest_volume;
+  }
+  EXPECT_LE(events, 2u);  // the split of frame 1 (and a fragment, were there one)
+}
+
 // A checkpoint taken while the jet pours resumes with the poured volume and the started nozzle:
 // the next frame is the same bit for bit.
 TEST_P(TestLiquidSources, ACheckpointResumesThePour) {
