@@ -1,6 +1,7 @@
 // \brief Losasso et al. 2006 overlap/vacuum projection (docs/method.md §4 step 2): where the two
 // smallest regional level sets φ_i < φ_j disagree with a partition, subtract 0.5(φ_i + φ_j) from
-// every level set; then χ_G = argmin φ_i and φ_G = min φ_i (negative everywhere).
+// every level set but those clamped at +band there (far outside); then χ_G = argmin φ_i and
+// φ_G = min φ_i (negative everywhere).
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -41,6 +42,9 @@ void projectOverlapsAndRebuild(InterfaceState<D>& interfaces) {
 #pragma omp parallel for schedule(static)
         for (std::ptrdiff_t s = 0; s < count; ++s) {
           const std::size_t cell = grid.cellLinear(phi.cellAt(static_cast<std::size_t>(s)));
+          // A value clamped at +band says "at least a band away": a shift would bring a far
+          // region into the band of a vacuum it does not border, and its box grows to follow.
+          if (phi.data()[s] >= band) continue;
           const float shift = 0.5f * (smallest[cell] + second[cell]);
           phi.setStored(static_cast<std::size_t>(s), phi.data()[s] - shift);
         }
