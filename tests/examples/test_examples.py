@@ -14,6 +14,9 @@
 - configs/paper/jet_on_bubbles_3d.json at 48^3 (jets of 1.2 cells), 3 frames: its four sources
   pour at their patches' flux, the tank holds what came in, and the floating bubbles keep their
   volume within the paper's 0.5%.
+- configs/paper/merging_bubbles_3d.json at 48^3 (bubbles of about 3.8 cells), 2 short frames
+  with the smallest bubble merged at each: the merges come, each takes the smallest bubble, and
+  the gas keeps its volume within 0.5%.
 - configs/bench/many_bubbles_2d.json: one substep fills a pool with 2012 bubbles, each a region;
   the run goes on, and the interfaces' memory follows the bubbles, not regions x cells.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
@@ -221,6 +224,29 @@ class JetOnBubblesScene(unittest.TestCase):
         self.assertEqual(len(bubbles), 13)
         for n, d in drift.items():  # measured when written: within 0.07%
             self.assertLess(abs(d), 0.005, n)
+
+
+class MergingBubblesScene(unittest.TestCase):
+    def test_the_smallest_bubble_merges_and_the_gas_keeps_its_volume(self):
+        with tempfile.TemporaryDirectory(prefix="bubblesim_merging_") as out:
+            report = run("merging_bubbles_3d.json", 2, out, "/domain/resolution=48",
+                         "/time/fps=200", "/time/frames=2", "/events/0/frame=1",
+                         "/events/0/every=1", folder=PAPER)
+        self.assertEqual(report["status"], "complete")
+        frames = report["frames"]
+        gas = [[r for r in f["regions"] if r["phase"] == "gas"] for f in frames]
+        merges = [e for f in frames for e in f["events"] if e["kind"] == "merge"]
+        print("merging bubbles 48^3: merges " + " ".join(
+                  f"{e['regions'][1]}->{e['regions'][0]}" for e in merges)
+              + "; gas regions " + " ".join(str(len(g)) for g in gas)
+              + f"; gas volume {sum(r['volume'] for r in gas[1]) / sum(r['volume'] for r in gas[0]) - 1:+.3%}")
+        self.assertEqual(len(merges), 2)
+        self.assertEqual([len(g) for g in gas], [127, 126])
+        # Frame 2's merge takes the smallest bubble of frame 1's end (to its motion since, 1%).
+        smallest = min(r["volume"] for r in gas[0])
+        self.assertAlmostEqual(min(merges[1]["volumes"]), smallest, delta=0.01 * smallest)
+        self.assertLess(abs(sum(r["volume"] for r in gas[1]) / sum(r["volume"] for r in gas[0])
+                            - 1), 0.005)
 
 
 class ManyBubbles(unittest.TestCase):
