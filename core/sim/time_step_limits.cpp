@@ -1,6 +1,7 @@
 #include "core/sim/time_step_limits.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/grid/math_constants.h"
@@ -20,20 +21,35 @@ TimeStepLimit advectiveLimit(double cfl, double dx, double max_speed) {
   return limit;
 }
 
+// The limit is smallest for the lightest pair of each kind: two gases (k = 2), two liquids, or a
+// liquid and a gas (k = 1). So the two lightest gases and the two lightest liquids are the only
+// candidates, found in one pass instead of over every pair of thousands of regions.
 TimeStepLimit capillaryLimit(const RegionTable& table, double surface_tension, double dx) {
   TimeStepLimit limit;
   if (!(surface_tension > 0)) return limit;
-  for (int i = 0; i < table.size(); ++i)
-    for (int j = i + 1; j < table.size(); ++j) {
-      const bool film = table[i].kind == PhaseKind::kGas && table[j].kind == PhaseKind::kGas;
-      const double k = film ? 2.0 : 1.0;
-      const double dt = std::sqrt((table[i].density + table[j].density) * dx * dx * dx /
-                                  (4.0 * kPi * k * surface_tension));
-      if (dt < limit.dt) {
-        limit.dt = dt;
-        limit.name = "capillary";
-      }
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  double gas[2] = {kNone, kNone}, liquid[2] = {kNone, kNone};
+  for (int i = 0; i < table.size(); ++i) {
+    double* lightest = table[i].kind == PhaseKind::kGas ? gas : liquid;
+    const double rho = table[i].density;
+    if (rho < lightest[0]) {
+      lightest[1] = lightest[0];
+      lightest[0] = rho;
+    } else if (rho < lightest[1]) {
+      lightest[1] = rho;
     }
+  }
+  const auto consider = [&](double a, double b, double k) {
+    if (a == kNone || b == kNone) return;
+    const double dt = std::sqrt((a + b) * dx * dx * dx / (4.0 * kPi * k * surface_tension));
+    if (dt < limit.dt) {
+      limit.dt = dt;
+      limit.name = "capillary";
+    }
+  };
+  consider(gas[0], gas[1], 2.0);
+  consider(liquid[0], liquid[1], 1.0);
+  consider(liquid[0], gas[0], 1.0);
   return limit;
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/regions/region_table.h"
 #include "core/scene/scene_error.h"
@@ -37,6 +38,40 @@ TEST(TestTimeStepLimits, GasGasFilmsCountTwice) {
   const double dx = 0.01, gamma = 0.07;
   const double film = std::sqrt((1.0 + 1.0) * dx * dx * dx / (4 * kPi * 2 * gamma));
   EXPECT_NEAR(capillaryLimit(table, gamma, dx).dt, film, 1e-15);
+}
+
+// The one-pass limit is the pairwise one: every pair of rows, each with its k (two emitters of
+// bubbles of three gases in a tank of two liquids, so every kind of pair is there).
+TEST(TestTimeStepLimits, CapillaryLimitIsTheLightestPairsOfEveryKind) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["phases"]["oil"] = {{"kind", "liquid"}, {"density", 800}};
+  doc["phases"]["helium"] = {{"kind", "gas"}, {"density", 0.17}};
+  doc["phases"]["steam"] = {{"kind", "gas"}, {"density", 0.6}};
+  for (const char* gas : {"helium", "steam"})
+    doc["emitters"].push_back({{"name", std::string("e_") + gas},
+                               {"phase", gas},
+                               {"box", {{"min", {0.2, 0.1}}, {"max", {0.8, 0.2}}}},
+                               {"rate", 1},
+                               {"radius", 0.05}});
+  doc["regions"].push_back(nlohmann::json::parse(
+      R"({"name": "slick", "phase": "oil", "shape": {"type": "circle", "center": [0.85, 0.85], "radius": 0.1}})"));
+  const Scene scene = parseScene(doc, "t");
+  const RegionTable table = regionsOfTheRun(scene);
+  ASSERT_EQ(table.size(), 7);
+  const double dx = 0.01, gamma = 0.07;
+  for (const bool with_gases : {true, false}) {
+    RegionTable rows = table;
+    if (!with_gases)  // liquids and one gas: no film
+      for (int i = 3; i < rows.size(); ++i) rows[i].kind = PhaseKind::kLiquid;
+    double pairwise = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < rows.size(); ++i)
+      for (int j = i + 1; j < rows.size(); ++j) {
+        const double k = rows[i].kind == PhaseKind::kGas && rows[j].kind == PhaseKind::kGas ? 2 : 1;
+        pairwise = std::min(pairwise, std::sqrt((rows[i].density + rows[j].density) * dx * dx * dx /
+                                                (4.0 * kPi * k * gamma)));
+      }
+    EXPECT_EQ(capillaryLimit(rows, gamma, dx).dt, pairwise) << with_gases;
+  }
 }
 
 TEST(TestTimeStepLimits, SpeedBoundCoversDiagonalFlow) {
