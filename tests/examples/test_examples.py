@@ -17,6 +17,9 @@
 - configs/paper/merging_bubbles_3d.json at 48^3 (bubbles of about 3.8 cells), 2 short frames
   with the smallest bubble merged at each: the merges come, each takes the smallest bubble, and
   the gas keeps its volume within 0.5%.
+- configs/paper/droplet_and_bubbles_3d.json at 48^3, 9 frames: the droplet falls into the tank
+  and merges with it, the falling bubbles come down onto the surface, and the liquid and the
+  gas keep their volumes.
 - configs/bench/many_bubbles_2d.json: one substep fills a pool with 2012 bubbles, each a region;
   the run goes on, and the interfaces' memory follows the bubbles, not regions x cells.
 - configs/examples/droplet_3d.json (levelset), first 4 frames: the droplet falls onto the bath and
@@ -247,6 +250,35 @@ class MergingBubblesScene(unittest.TestCase):
         self.assertAlmostEqual(min(merges[1]["volumes"]), smallest, delta=0.01 * smallest)
         self.assertLess(abs(sum(r["volume"] for r in gas[1]) / sum(r["volume"] for r in gas[0])
                             - 1), 0.005)
+
+
+class DropletAndBubblesScene(unittest.TestCase):
+    def test_the_droplet_merges_with_the_tank_and_the_bubbles_come_down(self):
+        with tempfile.TemporaryDirectory(prefix="bubblesim_droplet_bubbles_") as out:
+            report = run("droplet_and_bubbles_3d.json", 9, out, "/domain/resolution=48",
+                         folder=PAPER)
+        self.assertEqual(report["status"], "complete")
+        frames = [{r["name"]: r for r in f["regions"]} for f in report["frames"]]
+        merges = [(f["frame"], e["regions"]) for f in report["frames"] for e in f["events"]
+                  if e["kind"] == "merge"]
+        def total(frame, phase):  # the sky aside
+            return sum(r["volume"] for n, r in frame.items() if r["phase"] == phase and n != "sky")
+        liquid = [total(f, "liquid") for f in frames]
+        gas = [total(f, "gas") for f in frames]
+        print("droplet and bubbles 48^3: merges " + str(merges)
+              + f"; liquid {liquid[-1] / liquid[0] - 1:+.3%}, gas {gas[-1] / gas[0] - 1:+.3%}"
+              + "; falling bubbles' centroid y " + " ".join(
+                  f"{frames[0][n]['centroid'][1]:.3f}->{frames[-1][n]['centroid'][1]:.3f}"
+                  for n in ("falling_a", "falling_b", "falling_c")))
+        # Measured when written (2-core VM, 22 s): the merge in frame 8; liquid and gas to 0.02%.
+        self.assertIn(["tank", "droplet"], [m[1] for m in merges])
+        self.assertNotIn("droplet", frames[-1])
+        for v in liquid:
+            self.assertLess(abs(v / liquid[0] - 1), 0.005)
+        for v in gas:
+            self.assertLess(abs(v / gas[0] - 1), 0.01)
+        for n in ("falling_a", "falling_b", "falling_c"):
+            self.assertLess(frames[-1][n]["centroid"][1], frames[0][n]["centroid"][1] - 0.1, n)
 
 
 class ManyBubbles(unittest.TestCase):
