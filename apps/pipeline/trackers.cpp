@@ -16,12 +16,21 @@ namespace {
                          stageName(id) + "\"");
 }
 
+cpu::OpenSides openSides(const Scene& scene) {
+  cpu::OpenSides open{};
+  for (int a = 0; a < scene.dimension; ++a)
+    for (int side = 0; side < 2; ++side)
+      open[a][side] = scene.boundary[a][side] == BoundaryKind::kOpen;
+  return open;
+}
+
 // `tracker: "levelset"` (cpu/tracking/levelset_tracker.h).
 template <int D>
 std::unique_ptr<Stage<D>> levelSetStage(StageId id, const Scene& scene) {
   switch (id) {
     case StageId::kAdvectInterfaces:
-      return std::make_unique<cpu::LevelSetAdvection<D>>(scene.method.advection);
+      return std::make_unique<cpu::LevelSetAdvection<D>>(scene.method.advection, openSides(scene),
+                                                         scene.sources);
     case StageId::kRedistance:
       return std::make_unique<cpu::LevelSetRedistance<D>>(scene.method.levelset_volume_correction);
     case StageId::kInterfaceCurvature:

@@ -1,11 +1,13 @@
 // \brief Advection of the regional level sets (standard level-set tracker): semi-Lagrangian or
 // MacCormack, by the per-point arithmetic of core/flow/advection_kernels.h that velocity
 // advection uses too.
+#include <algorithm>
 #include <cmath>
 
 #include "core/flow/advection_kernels.h"
 #include "core/flow/mac_interpolation.h"
 #include "core/flow/views_of.h"
+#include "cpu/sources/nozzle.h"
 #include "cpu/tracking/levelset_tracker.h"
 #include "cpu/tracking/region_parallel.h"
 
@@ -94,7 +96,47 @@ void LevelSetAdvection<D>::run(SimState<D>& state, double dt) {
         } else {
           interfaces.phi[id] = std::move(forward);
         }
+        letTheAmbientIn(state, id, margin, cfl);
       });
+}
+
+template <int D>
+void LevelSetAdvection<D>::letTheAmbientIn(SimState<D>& state, std::size_t id, int margin,
+                                           double cfl) const {
+  RegionalLevelSet<D>& phi = state.interfaces.phi[id];
+  const Grid<D>& grid = state.grid;
+  const ConstMacView vel = constView(state.velocity);
+  const float outside = id == 0 ? -phi.band() : phi.band();
+  std::vector<Nozzle<D>> pouring;  // their cells keep the liquid that the source pours in
+  for (const SourceSpec& source : sources_)
+    if (pours(source, state.time)) pouring.push_back(nozzleOf<D>(source, grid));
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) {
+      const int wall = side == 0 ? 0 : grid.resolution()[a];
+      if (!open_[a][side] || (side == 0 ? phi.lo()[a] != 0 : phi.hi()[a] != wall)) continue;
+      // The layers of the box next to the open side that a backtrace can leave the domain from.
+      Index<D> lo = phi.lo(), hi = phi.hi() - Index<D>::Ones();
+      if (side == 0)
+        hi[a] = std::min(hi[a], margin);
+      else
+        lo[a] = std::max(lo[a], wall - 1 - margin);
+      // Past the last cell centre the sampling clamped: the value there is blended towards the
+      // ghost beyond the side, which holds the ambient, by how far past it the backtrace went (a
+      // cell's worth: all ambient), first-order upwind inflow.
+      const double last_centre = side == 0 ? 0.5 : wall - 0.5;
+      forEachIndexInBox<D>(lo, hi, [&](const Index<D>& c) {
+        const Vec<D> centre = grid.cellCenter(c);
+        for (const Nozzle<D>& nozzle : pouring)
+          if (nozzle.holdsCell(centre)) return;
+        double g[3] = {0.5, 0.5, 0.5}, departure[3];
+        for (int b = 0; b < D; ++b) g[b] = c[b] + 0.5;
+        departurePoint(vel, g, cfl, departure);
+        const double past = side == 0 ? last_centre - departure[a] : departure[a] - last_centre;
+        if (!(past > 0)) return;
+        const double t = std::min(1.0, past);
+        phi.set(c, static_cast<float>(phi.value(c) + t * (outside - phi.value(c))));
+      });
+    }
 }
 
 template class LevelSetAdvection<2>;

@@ -6,27 +6,44 @@
 // faces.
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/flow/flow_views.h"
+#include "core/scene/scene.h"
 #include "core/sim/stage.h"
 
 namespace bubblesim::cpu {
 
+// Which sides of the box are open: open[axis][0] the low side, [1] the high side.
+using OpenSides = std::array<std::array<bool, 2>, 3>;
+
 // Stage "advect_interfaces": φ_i(x) <- φ_i(x - Δt u) with a midpoint (RK2) backtrace; each box
-// follows its region (shrunk to the band, grown by the step's motion).
+// follows its region (shrunk to the band, grown by the step's motion). Through an open side the
+// ambient flows in: the ghost beyond it holds +band for the regions, −band for the ambient, and a
+// backtrace past the last cell centre blends towards it (elsewhere the sampling clamps at the
+// domain's sides).
 template <int D>
 class LevelSetAdvection : public Stage<D> {
  public:
-  explicit LevelSetAdvection(AdvectionScheme scheme) : scheme_(scheme) {}
+  // `sources`: their nozzles' cells take in their liquid, not the ambient.
+  explicit LevelSetAdvection(AdvectionScheme scheme, OpenSides open = {},
+                             std::vector<SourceSpec> sources = {})
+      : scheme_(scheme), open_(open), sources_(std::move(sources)) {}
   std::string name() const override { return "advect_interfaces"; }
   void run(SimState<D>& state, double dt) override;
 
  private:
+  // The inflow through open sides into region id's level set after its step.
+  void letTheAmbientIn(SimState<D>& state, std::size_t id, int margin, double cfl) const;
+
   AdvectionScheme scheme_;
+  OpenSides open_;
+  std::vector<SourceSpec> sources_;
 };
 
 // Stage "redistance": fast sweeping in each band, then the overlap/vacuum projection, χ_G, φ_G.

@@ -99,8 +99,9 @@ TEST(TestLiquidSourcesVolume, TheLevelSetVolumeCorrectionHoldsThePouredVolume) {
   }
 }
 
-// A source that stops at 0.1 s: from then on nothing comes in. (The jet's tail stays at the
-// open top: the trackers extrapolate φ at the domain's sides; docs/method.md says so.)
+// A source that stops at 0.1 s: from then on nothing comes in. With levelset the air comes in
+// through the open top behind the jet's tail, which falls away; mlsls keeps the tail at the top
+// (its particles leave no side to take: docs/method.md, liquid sources).
 TEST_P(TestLiquidSources, TheInflowStopsOnTime) {
   JetRun run(jetScene(GetParam(), {{"stop", 0.1}}));
   run.frame();
@@ -115,6 +116,9 @@ TEST_P(TestLiquidSources, TheInflowStopsOnTime) {
   run.frame();
   EXPECT_EQ(run.table()[1].rest_volume, rest);
   EXPECT_EQ(run.frame().diagnostics.at("liquid_sources.volume_added"), added);
+  if (GetParam() != "levelset") return;
+  // t = 0.25: the tail has fallen for 0.15 s at over 1 m/s, 7 cells and more.
+  for (int j = 44; j < 48; ++j) EXPECT_EQ(run.state().interfaces.chi(Index<2>(24, j)), 0) << j;
 }
 
 // With the split on, the falling jet becomes a region of its own (a split in the first
