@@ -5,8 +5,9 @@ seeded random sites, in a liquid (as configs/paper/four_bubbles_3d.json is cut i
     /usr/bin/python3 tools/make_foam_cluster.py --bubbles 128 --seed 7 \\
         --out configs/paper/merging_bubbles_3d.json
 
-Each bubble is the ball minus the half-spaces on the far side of the planes halfway to its
-Voronoi neighbours (scipy's Delaunay neighbours of the sites; the ball's other sites are never
+Each bubble is the intersection of the ball, a box around its Voronoi cell (which keeps the
+level set it starts with to that box) and the half-spaces on its side of the planes halfway to
+its Voronoi neighbours (scipy's Delaunay neighbours of the sites; the other sites are never
 closer). The sites are drawn uniformly in the ball, at least --gap of the ball's radius apart
 (a dart throw), so the bubbles' sizes vary. The cluster's centre is set off the cells' symmetry
 (docs: a film through a row of cell centres would give those cells to no bubble). The rest of
@@ -17,7 +18,7 @@ import json
 import random
 
 import numpy as np
-from scipy.spatial import Delaunay
+from scipy.spatial import Delaunay, cKDTree
 
 CENTRE = (0.50131, 0.49883, 0.50213)
 
@@ -44,17 +45,35 @@ def neighbours_of(sites):
     return near
 
 
-def bubble(i, sites, near, radius):
-    """Bubble i: the ball minus the half-spaces beyond the planes halfway to its neighbours."""
-    cuts = []
+def cell_boxes(sites, radius, samples=64):
+    """Each Voronoi cell's bounding box within the ball, from a lattice of points assigned to
+    their nearest site, grown by two lattice spacings (so that the box holds the whole cell)."""
+    step = 2 * radius / samples
+    axis = np.arange(-radius + step / 2, radius, step)
+    points = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1).reshape(-1, 3)
+    points = points[np.linalg.norm(points, axis=1) <= radius] + np.array(CENTRE)
+    nearest = cKDTree(sites).query(points)[1]
+    boxes = []
+    for i in range(len(sites)):
+        mine = points[nearest == i]
+        boxes.append((mine.min(axis=0) - 2 * step, mine.max(axis=0) + 2 * step))
+    return boxes
+
+
+def bubble(i, sites, near, radius, box):
+    """Bubble i: where the ball, the cell's box and the half-spaces on its side of the planes
+    halfway to its neighbours overlap."""
+    ball = {"type": "sphere", "center": list(CENTRE), "radius": radius}
+    around = {"type": "box", "min": [round(float(v), 6) for v in box[0]],
+              "max": [round(float(v), 6) for v in box[1]]}
+    sides = []
     for j in sorted(near[i]):
         mid = (sites[i] + sites[j]) / 2
-        normal = sites[i] - sites[j]  # a half-space's normal points out of the region removed
-        cuts.append({"type": "halfspace", "point": [round(float(v), 6) for v in mid],
-                     "normal": [round(float(v), 6) for v in normal]})
-    ball = {"type": "sphere", "center": list(CENTRE), "radius": radius}
+        normal = sites[j] - sites[i]  # a half-space's normal points out of it
+        sides.append({"type": "halfspace", "point": [round(float(v), 6) for v in mid],
+                      "normal": [round(float(v), 6) for v in normal]})
     return {"name": f"bubble_{i:03d}", "phase": "gas",
-            "shape": {"type": "difference", "shapes": [ball] + cuts}}
+            "shape": {"type": "intersection", "shapes": [ball, around] + sides}}
 
 
 def main():
@@ -91,7 +110,8 @@ def main():
         "phases": {"liquid": {"kind": "liquid", "density": 1000, "viscosity": 10},
                    "gas": {"kind": "gas", "density": 100, "viscosity": 1}},
         "ambient": {"name": "liquid", "phase": "liquid"},
-        "regions": [bubble(i, sites, near, args.radius) for i in range(len(sites))],
+        "regions": [bubble(i, sites, near, args.radius, box)
+                    for i, box in enumerate(cell_boxes(sites, args.radius))],
         "events": [{"frame": 10, "merge": "smallest", "every": 10}],
         "boundary": {side: "wall_free_slip" for side in ("x-", "x+", "y-", "y+", "z-", "z+")},
         "output": {"prefix": "merging_bubbles", "grids": {"regions": True}},

@@ -61,6 +61,11 @@ double signedDistance(const Shape& shape, const Vec<D>& x) {
         d = std::max(d, -signedDistance<D>(shape.children[i], x));
       return d;
     }
+    case Shape::Kind::kIntersection: {
+      double d = -std::numeric_limits<double>::infinity();
+      for (const Shape& c : shape.children) d = std::max(d, signedDistance<D>(c, x));
+      return d;
+    }
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -117,6 +122,13 @@ Box<D> boundingBox(const Shape& shape) {
     case Shape::Kind::kDifference:
       b = boundingBox<D>(shape.children.front());
       break;
+    case Shape::Kind::kIntersection:  // inside every child's box (a half-space's is unbounded)
+      for (const Shape& c : shape.children) {
+        const Box<D> cb = boundingBox<D>(c);
+        b.lo = b.lo.cwiseMax(cb.lo);
+        b.hi = b.hi.cwiseMin(cb.hi);
+      }
+      break;
   }
   return b;
 }
@@ -135,6 +147,8 @@ const char* shapeTypeName(const Shape& shape) {
       return "union";
     case Shape::Kind::kDifference:
       return "difference";
+    case Shape::Kind::kIntersection:
+      return "intersection";
   }
   return "?";
 }

@@ -30,7 +30,7 @@ struct Phase {
 
 // Initial shape of a region, built from primitives (signed distance in core/regions/shape_sdf).
 struct Shape {
-  enum class Kind { kSphere, kBox, kHalfSpace, kEllipsoid, kUnion, kDifference };
+  enum class Kind { kSphere, kBox, kHalfSpace, kEllipsoid, kUnion, kDifference, kIntersection };
   Kind kind = Kind::kSphere;
   Point center{};  // sphere, ellipsoid
   double radius = 0.0;
@@ -46,7 +46,7 @@ struct Shape {
   Point max{};
   Point point{};                // half-space: the region is {x : (x - point)·normal <= 0}
   Point normal{};               // unit, points out of the region
-  std::vector<Shape> children;  // union: all; difference: first minus the rest
+  std::vector<Shape> children;  // union: all; difference: first minus the rest; intersection
 };
 
 struct RegionSpec {

@@ -109,7 +109,7 @@ class Parser {
   Shape shape(json& node, const std::string& pointer) const {
     JsonObject o(node, pointer);
     const std::string type = o.choice("type", {"sphere", "circle", "ellipsoid", "ellipse", "box",
-                                               "halfspace", "union", "difference"});
+                                               "halfspace", "union", "difference", "intersection"});
     if (d_ == 3 && (type == "circle" || type == "ellipse"))
       throw SceneError(o.pointerOf("type"), "\"" + type + "\" is a 2D shape; use \"" +
                                                 (type == "circle" ? "sphere" : "ellipsoid") +
@@ -142,7 +142,9 @@ class Parser {
       s.point = toPoint(o.numbers("point", d_));
       s.normal = unitVector(o, "normal");
     } else {
-      s.kind = type == "union" ? Shape::Kind::kUnion : Shape::Kind::kDifference;
+      s.kind = type == "union"        ? Shape::Kind::kUnion
+               : type == "difference" ? Shape::Kind::kDifference
+                                      : Shape::Kind::kIntersection;
       json& list = o.array("shapes");
       const std::size_t minimum = type == "union" ? 1 : 2;
       if (list.size() < minimum)

@@ -212,4 +212,24 @@ TEST(TestShapeSdf, UnionAndDifferenceCombineSigns) {
   EXPECT_EQ(bb.hi[1], 2.0);
 }
 
+// An intersection is where all its shapes are (max of the distances), and its box the overlap
+// of theirs: a unit disc cut by the half-plane x <= 0.5 and a box, [-1, 0.5] x [-0.5, 0.5].
+TEST(TestShapeSdf, IntersectionTakesTheOverlapAndItsBox) {
+  Shape cut;
+  cut.kind = Shape::Kind::kHalfSpace;
+  cut.point = {0.5, 0, 0};
+  cut.normal = {1, 0, 0};
+  Shape i;
+  i.kind = Shape::Kind::kIntersection;
+  i.children = {sphere({0, 0, 0}, 1), cut, box({-2, -0.5, 0}, {2, 0.5, 0})};
+  EXPECT_NEAR(signedDistance<2>(i, Vec<2>(0, 0)), -0.5, 1e-15);     // the box's faces are nearest
+  EXPECT_NEAR(signedDistance<2>(i, Vec<2>(0.75, 0)), 0.25, 1e-15);  // past the cut
+  EXPECT_NEAR(signedDistance<2>(i, Vec<2>(-0.9, 0)), -0.1, 1e-15);  // inside, near the disc
+  const Box<2> bb = boundingBox<2>(i);
+  EXPECT_EQ(bb.lo[0], -1.0);
+  EXPECT_EQ(bb.hi[0], 0.5);
+  EXPECT_EQ(bb.lo[1], -0.5);
+  EXPECT_EQ(bb.hi[1], 0.5);
+}
+
 }  // namespace bubblesim
