@@ -146,10 +146,11 @@ class Parser {
                : type == "difference" ? Shape::Kind::kDifference
                                       : Shape::Kind::kIntersection;
       json& list = o.array("shapes");
-      const std::size_t minimum = type == "union" ? 1 : 2;
+      const std::size_t minimum = type == "union" ? 1 : 2;  // a difference, an intersection: 2
       if (list.size() < minimum)
-        throw SceneError(o.pointerOf("shapes"),
-                         "a " + type + " needs at least " + std::to_string(minimum) + " shapes");
+        throw SceneError(o.pointerOf("shapes"), std::string(type == "intersection" ? "an " : "a ") +
+                                                    type + " needs at least " +
+                                                    std::to_string(minimum) + " shapes");
       for (std::size_t i = 0; i < list.size(); ++i)
         s.children.push_back(shape(list[i], o.pointerOf("shapes") + "/" + std::to_string(i)));
     }

@@ -198,6 +198,10 @@ BAD_DOCUMENTS = [
      "/emitters/0/start: must be within [0, 1e+09]"),
     ("emitter_unknown_key", edit(base_2d, ("/emitters", [dict(EMITTER, size=1)])),
      '/emitters/0/size: unknown key "size"'),
+    ("intersection_of_one", edit(base_2d, ("/regions/0/shape", {
+        "type": "intersection", "shapes": [{"type": "circle", "center": [0.5, 0.5],
+                                            "radius": 0.2}]})),
+     "/regions/0/shape/shapes: an intersection needs at least 2 shapes"),
     ("source_speed_0", edit(base_3d, ("/sources", [dict(SOURCE, speed=0)])),
      "/sources/0/speed: must be within (0, 1e+06]"),
     ("source_without_side", edit(base_3d, ("/sources", [{k: v for k, v in SOURCE.items()
@@ -261,6 +265,10 @@ GOOD_DOCUMENTS = [
     ("emitter_of_a_radius_range_on_a_line", edit(base_2d, ("/emitters", [
         dict(EMITTER, radius=[0.07, 0.09], box={"min": [0.3, 0.2], "max": [0.7, 0.2]},
              start=0.5, stop=1.0)]))),
+    ("intersection_of_a_disc_and_a_half_plane", edit(base_2d, ("/regions/0/shape", {
+        "type": "intersection", "shapes": [
+            {"type": "circle", "center": [0.5, 0.5], "radius": 0.2},
+            {"type": "halfspace", "point": [0.6, 0.5], "normal": [1, 0]}]}))),
     ("source", edit(base_3d, ("/sources", [SOURCE]))),
     ("source_from_a_side_for_a_while", edit(base_3d, ("/sources", [
         dict(SOURCE, side="x-", centre=[1.0, 0.5], start=0.01, stop=0.05)]))),
