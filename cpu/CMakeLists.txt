@@ -1,4 +1,5 @@
-# cpu: the OpenMP implementations of the pipeline's stages (flow, tracking, topology, sources).
+# cpu: the OpenMP implementations of the pipeline's stages (flow, tracking, topology, sources,
+# films).
 add_library(bubblesim_cpu STATIC
   flow/poisson_mgpcg.cpp
   flow/advection.cpp
@@ -28,6 +29,7 @@ add_library(bubblesim_cpu STATIC
   sources/bubble_insertion.cpp
   sources/bubble_emitters.cpp
   sources/nozzle.cpp
-  sources/liquid_sources.cpp)
+  sources/liquid_sources.cpp
+  film/surface_sph.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

@@ -33,6 +33,7 @@ add_executable(bubblesim_unit_tests
   unit/test_viscosity.cpp
   unit/test_velocity_advection.cpp
   unit/test_mls_surface.cpp
+  unit/test_surface_sph.cpp
   unit/test_velocity_expression.cpp
   unit/test_prescribed_velocity.cpp)
 target_link_libraries(bubblesim_unit_tests PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_io bubblesim_core OpenVDB::openvdb

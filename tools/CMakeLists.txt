@@ -7,6 +7,9 @@ set_target_properties(study_mode_curvature PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 target_link_libraries(study_curvature PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_core bubblesim_warnings)
 target_compile_definitions(study_curvature PRIVATE BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(study_curvature PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_executable(study_surface_operators study_surface_operators.cpp)
+target_link_libraries(study_surface_operators PRIVATE bubblesim_cpu bubblesim_core bubblesim_warnings)
+set_target_properties(study_surface_operators PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # Benchmarks (-DBUBBLESIM_BENCH=ON): never timed tests; results go to docs/performance.md.
 if(NOT BUBBLESIM_BENCH)

@@ -7,29 +7,10 @@
 #include <limits>
 #include <utility>
 
+#include "core/particles/tangent_frame.h"
+
 namespace bubblesim::cpu {
 namespace {
-
-template <int D>
-Eigen::Matrix<double, D, D> frameFromNormal(const Vec<D>& n) {
-  Eigen::Matrix<double, D, D> r;
-  if constexpr (D == 2) {
-    r.col(0) = Vec<2>(-n[1], n[0]);
-    r.col(1) = n;
-  } else {
-    // e1 perpendicular to n, built from the axis least aligned with n.
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
-      if (std::abs(n[a]) < std::abs(n[axis])) axis = a;
-    Vec<3> e = Vec<3>::Zero();
-    e[axis] = 1.0;
-    const Vec<3> e1 = n.cross(e).normalized();
-    r.col(0) = e1;
-    r.col(1) = n.cross(e1);
-    r.col(2) = n;
-  }
-  return r;
-}
 
 // Basis b(ξ⊤) of appendix A.1; the first D entries form the linear basis.
 template <int D>
