@@ -73,6 +73,7 @@ add_library(bubblesim_io STATIC
   io/checkpoint.cpp
   io/frame_writer.cpp
   io/particle_points.cpp
+  io/film_points.cpp
   io/run_report.cpp
   io/machine_info.cpp
   io/process_memory.cpp)

@@ -30,6 +30,9 @@ add_library(bubblesim_cpu STATIC
   sources/bubble_emitters.cpp
   sources/nozzle.cpp
   sources/liquid_sources.cpp
-  film/surface_sph.cpp)
+  film/surface_sph.cpp
+  film/interface_projection.cpp
+  film/film_seeding.cpp
+  film/interfacial_flow.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

@@ -51,8 +51,10 @@ add_executable(bubblesim_validation_tests
   validation/test_topology.cpp
   validation/test_emitters.cpp
   validation/test_liquid_sources.cpp
-  validation/test_region_parallel.cpp)
-target_link_libraries(bubblesim_validation_tests PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_core
+  validation/test_region_parallel.cpp
+  validation/test_film_particles.cpp)
+target_link_libraries(bubblesim_validation_tests PRIVATE bubblesim_pipeline bubblesim_cpu bubblesim_io
+                                                         bubblesim_core OpenVDB::openvdb
                                                          GTest::gtest_main bubblesim_warnings)
 target_compile_definitions(bubblesim_validation_tests PRIVATE
   BUBBLESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

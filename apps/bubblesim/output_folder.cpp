@@ -228,7 +228,7 @@ int clearOtherScene(const std::string& folder, const std::string& hash) {
   const nlohmann::json report = readFolderJson(folder + "/report.json");
   if (report.is_object() && report.contains("frames") && report["frames"].is_array())
     for (const nlohmann::json& row : report["frames"])
-      for (const char* key : {"file", "particles_file", "region_ids_file"})
+      for (const char* key : {"file", "particles_file", "region_ids_file", "film_file"})
         if (row.is_object() && row.contains(key) && row[key].is_string())
           removed += removeFile(folder + "/" + baseName(row[key].get<std::string>())) ? 1 : 0;
   for (const auto& checkpoint : listCheckpoints(folder))

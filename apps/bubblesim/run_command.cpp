@@ -343,8 +343,13 @@ template <int D>
 void writeFrameFiles(const FrameWriter<D>& writer, const SimState<D>& state,
                      const FrameStats& stats, const Scene& scene, FrameRecord& record) {
   const FrameInfo info{stats.frame, stats.time, scene.name, scene.hash};
-  record.file = writer.write(state.interfaces, state.velocity, state.particles, info);
+  record.file = writer.write(state.interfaces, state.velocity, state.particles, info,
+                             scene.interfacial_flow ? &state.film : nullptr);
   record.bytes = fileBytes(record.file);
+  if (scene.interfacial_flow) {
+    record.film_file = writer.filmPathFor(stats.frame);
+    record.bytes += fileBytes(record.film_file);
+  }
   if (scene.output.particles) {
     record.particles_file = writer.particlesPathFor(stats.frame);
     record.bytes += fileBytes(record.particles_file);

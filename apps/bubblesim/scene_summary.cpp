@@ -125,6 +125,7 @@ void printSceneSummary(const Scene& scene, std::ostream& out, double max_memory)
   out << ", files " << scene.output.prefix << ".NNNN.vdb";
   if (scene.output.particles) out << " and " << scene.output.prefix << "_particles.NNNN.vdb";
   if (scene.output.region_ids) out << " and " << scene.output.prefix << "_regions.NNNN.vdb";
+  if (scene.interfacial_flow) out << " and " << scene.output.prefix << "_film.NNNN.vdb";
   out << "\n";
   out << "output size:  about " << std::llround(frame.bytes) << " bytes per frame ("
       << formatBytes(frame.bytes) << "; " << frame.voxels << " voxels"

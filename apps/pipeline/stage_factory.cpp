@@ -13,6 +13,7 @@
 #include "cpu/flow/velocity_advection.h"
 #include "cpu/flow/viscosity.h"
 #include "cpu/flow/viscosity_cg.h"
+#include "cpu/film/interfacial_flow.h"
 #include "cpu/sources/bubble_emitters.h"
 #include "cpu/sources/liquid_sources.h"
 #include "cpu/topology/topology_stage.h"
@@ -82,6 +83,8 @@ std::unique_ptr<Stage<D>> makeStage(StageId id, const Scene& scene, Device devic
       return std::make_unique<cpu::Topology<D>>(scene.method.topology, scene.events);
     case StageId::kEmitBubbles:
       return std::make_unique<cpu::BubbleEmitters<D>>(scene, newSurfaceSeeding(scene));
+    case StageId::kInterfacialFlow:
+      return std::make_unique<cpu::InterfacialFlow<D>>(scene);
     case StageId::kAdvectVelocity:
       return std::make_unique<VelocityAdvection<D>>(scene.method.advection,
                                                     velocityAdvection(device));

@@ -14,6 +14,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/disk_space.h"
+#include "core/io/film_points.h"
 #include "core/io/io_error.h"
 #include "core/io/particle_points.h"
 #include "core/io/up_axis.h"
@@ -237,9 +238,14 @@ std::string FrameWriter<D>::regionIdsPathFor(int frame) const {
 }
 
 template <int D>
+std::string FrameWriter<D>::filmPathFor(int frame) const {
+  return folder_ + "/" + fileName(spec_.prefix + "_film", frame);
+}
+
+template <int D>
 std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const MacField<D>& velocity,
                                   const std::vector<ParticleSet<D>>& particles,
-                                  const FrameInfo& info) const {
+                                  const FrameInfo& info, const FilmParticles<D>* film) const {
   openvdb::GridPtrVec grids;
   const Index<D> all_lo = Index<D>::Zero();
   const Index<D> all_hi = grid_.resolution();
@@ -295,6 +301,9 @@ std::string FrameWriter<D>::write(const InterfaceState<D>& interfaces, const Mac
          {particlePointGrid<D>(particles, interfaces.table, impl_->transform, spec_.z_up)}});
   if (spec_.region_ids)
     side.push_back({regionIdsPathFor(info.frame), {regionIdGrid<D>(interfaces, impl_->transform)}});
+  if (film)
+    side.push_back({filmPathFor(info.frame),
+                    {filmPointGrid<D>(*film, velocity, impl_->transform, spec_.z_up)}});
   const std::string path = pathFor(info.frame);
   std::vector<std::string> temporaries;  // of side[i], then the frame file's
   const auto removeAll = [&] {

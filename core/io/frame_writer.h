@@ -3,7 +3,8 @@
 // background 3·dx, voxel (i,j,k) at the centre of cell (i,j,k), one shared transform; 2D scenes
 // fill the k = 0 layer) and optional collocated `vel`; with `grids.particles` the MLSLS particles
 // go to <prefix>_particles.<frame:04d>.vdb (core/io/particle_points.h), with `grids.region_ids`
-// χ_G to <prefix>_regions.<frame:04d>.vdb (an Int32Grid "region"). Each file is written to a
+// χ_G to <prefix>_regions.<frame:04d>.vdb (an Int32Grid "region"), and with /interfacial_flow
+// the film particles to <prefix>_film.<frame:04d>.vdb (core/io/film_points.h). Each file is written to a
 // hidden temporary file, re-opened to verify, then renamed into place.
 #pragma once
 
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "core/grid/mac_field.h"
+#include "core/particles/film_particles.h"
 #include "core/particles/particle_set.h"
 #include "core/regions/interface_state.h"
 #include "core/scene/scene.h"
@@ -37,11 +39,14 @@ class FrameWriter {
   std::string pathFor(int frame) const;
   std::string particlesPathFor(int frame) const;  // written only with spec.particles
   std::string regionIdsPathFor(int frame) const;  // written only with spec.region_ids
+  std::string filmPathFor(int frame) const;       // written only when given a film
 
   // Returns the frame file's path; throws IoError naming the file on any failure (no partial
-  // file left). `particles` (per region id) are written only with spec.particles.
+  // file left). `particles` (per region id) are written only with spec.particles, `film` (the
+  // interfacial flow's particles) to filmPathFor() when not null.
   std::string write(const InterfaceState<D>& interfaces, const MacField<D>& velocity,
-                    const std::vector<ParticleSet<D>>& particles, const FrameInfo& info) const;
+                    const std::vector<ParticleSet<D>>& particles, const FrameInfo& info,
+                    const FilmParticles<D>* film = nullptr) const;
 
  private:
   struct Impl;

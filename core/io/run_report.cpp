@@ -47,6 +47,7 @@ void RunReport::addFrame(const FrameRecord& r) {
   row["file"] = r.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.file);
   if (!r.particles_file.empty()) row["particles_file"] = r.particles_file;
   if (!r.region_ids_file.empty()) row["region_ids_file"] = r.region_ids_file;
+  if (!r.film_file.empty()) row["film_file"] = r.film_file;
   row["bytes"] = r.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.bytes);
   frames_.push_back(std::move(row));
 }

@@ -63,6 +63,7 @@ struct FrameRecord {
   std::string file;            // empty when the frame was simulated but not written (--frames)
   std::string particles_file;   // empty unless output.grids.particles
   std::string region_ids_file;  // empty unless output.grids.region_ids
+  std::string film_file;        // empty unless /interfacial_flow
   std::uint64_t bytes = 0;      // size of `file` and its side files
 };
 

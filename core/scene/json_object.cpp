@@ -271,13 +271,6 @@ void JsonObject::rejectUnknownKeys() const {
   }
 }
 
-void JsonObject::rejectNotSupportedYet(const std::string& key, const std::string& which_stage) {
-  markKnown(key);
-  if (has(key))
-    throw SceneError(pointerOf(key), "not supported yet: " + which_stage +
-                                         " has not landed in this version; remove the block");
-}
-
 namespace {
 
 // A bound as the errors print it: 0, 2, 1e+09.

@@ -63,8 +63,6 @@ class JsonObject {
 
   // Throws on the first key that no getter asked for.
   void rejectUnknownKeys() const;
-  // Throws if `key` is present: a block reserved for a later stage.
-  void rejectNotSupportedYet(const std::string& key, const std::string& which_stage);
 
  private:
   json& member(const std::string& key);                    // required

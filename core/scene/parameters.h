@@ -342,6 +342,21 @@ inline constexpr Parameter kSourceStart =
 // Its default, the end of the run, is computed by the parser.
 inline constexpr Parameter kSourceStop =
     declare("/sources/*/stop", T::kNumber, "time the inflow stops, s").physical(0, 1e9);
+// The interfacial flow's film (docs/scene-format.md "interfacial_flow").
+inline constexpr Parameter kFilmThickness =
+    declare("/interfacial_flow/thickness", T::kNumber, "initial film thickness eta_0, m")
+        .defaultsTo(1e-6)
+        .physical(0, 1, true);
+inline constexpr Parameter kFilmSurfactant =
+    declare("/interfacial_flow/surfactant", T::kNumber,
+            "initial surfactant concentration Gamma_0, mol/m^2")
+        .defaultsTo(0.0)
+        .physical(0, 1);
+inline constexpr Parameter kFilmSpacing =
+    declare("/interfacial_flow/spacing", T::kNumber, "film particle spacing, cells")
+        .defaultsTo(0.5)
+        .atLeast(0.1)
+        .atMost(2);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -419,6 +434,9 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kSourceSpeed,
     &param::kSourceStart,
     &param::kSourceStop,
+    &param::kFilmThickness,
+    &param::kFilmSurfactant,
+    &param::kFilmSpacing,
 };
 
 // The defaults that depend on the scene. n_seed: 8 along a 2D interface, 16 on a 3D one.

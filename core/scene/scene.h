@@ -158,6 +158,14 @@ struct SourceSpec {
   std::string pointer;             // "/sources/i", for messages
 };
 
+// /interfacial_flow (docs/scene-format.md "interfacial_flow"): the film particles L seeded on
+// every interface at the start.
+struct InterfacialFlowSpec {
+  double thickness = 0.0;   // η₀, m
+  double surfactant = 0.0;  // Γ₀, mol/m²
+  double spacing = 0.0;     // between film particles, cells
+};
+
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.
 struct MethodSpec {
   TrackerKind tracker = TrackerKind::kMlsls;
@@ -198,6 +206,7 @@ struct Scene {
   std::vector<EventSpec> events;      // in frame order
   std::vector<EmitterSpec> emitters;  // in scene order
   std::vector<SourceSpec> sources;    // in scene order
+  std::optional<InterfacialFlowSpec> interfacial_flow;  // absent: no film particles
   std::uint64_t seed = static_cast<std::uint64_t>(param::kSeed.number);
   std::string quality = param::kQuality.text;  // the preset that filled the method/time defaults
 

@@ -622,6 +622,18 @@ std::vector<SourceSpec> parseSources(json& list, const Scene& scene) {
   return sources;
 }
 
+// /interfacial_flow: the film seeded on every interface (thickness, surfactant, spacing).
+InterfacialFlowSpec parseInterfacialFlow(JsonObject o, const Scene& scene) {
+  if (scene.regionCount() < 2)
+    throw SceneError(o.pointer(), "needs an interface: /regions has none besides the ambient");
+  InterfacialFlowSpec film;
+  film.thickness = o.number(param::kFilmThickness);
+  film.surfactant = o.number(param::kFilmSurfactant);
+  film.spacing = o.number(param::kFilmSpacing);
+  o.rejectUnknownKeys();
+  return film;
+}
+
 // One field of the "velocity" block: an expression per axis, "0" when not given, checked at the
 // domain centre.
 VelocityFieldSpec parseVelocityField(JsonObject o, const Scene& scene) {
@@ -721,7 +733,8 @@ Scene parseScene(json document, const std::string& name) {
                      "the levelset tracker has no particles: set /method/tracker to \"mlsls\" "
                      "or this key to false");
 
-  root.rejectNotSupportedYet("interfacial_flow", "the interfacial (thin-film) flow stage");
+  if (root.has("interfacial_flow"))
+    scene.interfacial_flow = parseInterfacialFlow(root.object("interfacial_flow"), scene);
   // Left out of the resolved scene when absent: scenes without emitters or sources hash as before.
   if (root.has(keyOf(param::kEmitters)))
     scene.emitters = parseEmitters(root.array(keyOf(param::kEmitters)), scene, names);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/grid/mac_field.h"
+#include "core/particles/film_particles.h"
 #include "core/particles/particle_set.h"
 #include "core/regions/face_density.h"
 #include "core/regions/interface_state.h"
@@ -47,6 +48,8 @@ struct SimState {
   // saved, like particle_curvature.
   std::vector<std::vector<OwnFit<D>>> particle_own_fit;
   std::int64_t particle_own_fit_substep = -1;
+  // The film particles L (only with /interfacial_flow; cpu/film/interfacial_flow.h).
+  FilmParticles<D> film;
   double time = 0.0;
   int frame = 0;             // completed frames; frame f ends at time f / fps
   std::int64_t substep = 0;  // completed substeps since the start (keys reseeding draws)

@@ -309,6 +309,14 @@ std::vector<char> Simulation<D>::saveState() const {
     putPoints<D>(out, set.position);
     putPoints<D>(out, set.normal);
   }
+  if (scene_.interfacial_flow) {  // scenes without films keep their checkpoints' layout
+    putPoints<D>(out, s.film.position);
+    putPoints<D>(out, s.film.normal);
+    putVector(out, s.film.volume);
+    putVector(out, s.film.surfactant);
+    putVector(out, s.film.id);
+    put<std::int64_t>(out, s.film.next_id);
+  }
   put<std::uint64_t>(out, stages_.size());
   for (const auto& stage : stages_) {
     putString(out, stage->name());
@@ -361,6 +369,20 @@ void Simulation<D>::loadState(const std::vector<char>& bytes) {
     getPoints<D>(p, end, set.normal);
     if (set.normal.size() != set.position.size())
       throw StateFormatError("particle normals do not match the positions");
+  }
+  if (scene_.interfacial_flow) {
+    FilmParticles<D>& film = s.film;
+    film = FilmParticles<D>();
+    getPoints<D>(p, end, film.position);
+    getPoints<D>(p, end, film.normal);
+    getVector(p, end, film.volume);
+    getVector(p, end, film.surfactant);
+    getVector(p, end, film.id);
+    film.next_id = get<std::int64_t>(p, end);
+    const std::size_t n = film.position.size();
+    if (film.normal.size() != n || film.volume.size() != n || film.surfactant.size() != n ||
+        film.id.size() != n)
+      throw StateFormatError("film particle attributes do not match the positions");
   }
   if (get<std::uint64_t>(p, end) != stages_.size())
     throw StateFormatError("saved for another set of stages");

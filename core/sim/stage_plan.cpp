@@ -140,6 +140,10 @@ const StageRow kStages[] = {
      [](StageId, const Scene& s, const SceneNeeds&) -> std::string {
        return s.emitters.empty() ? "" : "/emitters release bubbles";
      }},
+    {StageId::kInterfacialFlow, "interfacial_flow",
+     [](StageId, const Scene& s, const SceneNeeds&) -> std::string {
+       return s.interfacial_flow ? "/interfacial_flow: film particles on the interfaces" : "";
+     }},
     {StageId::kInterfaceCurvature, "interface_curvature",
      [](StageId, const Scene& s, const SceneNeeds& n) -> std::string {
        return n.curvature ? trackerRow(s.method.tracker).curvature : "";

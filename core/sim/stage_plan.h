@@ -21,6 +21,7 @@ enum class StageId {
   kGridToParticle,
   kTopology,
   kEmitBubbles,
+  kInterfacialFlow,
   kInterfaceCurvature,
   kAdvectVelocity,
   kViscosity,

@@ -4,7 +4,8 @@
 // neighbour within the support h is seen in i's tangent plane, x̃_ij = (I − n_i n_iᵀ)(x_j − x_i),
 // and weighed by the Wendland kernel W of the manifold's dimension (cpu/film/surface_kernel.h).
 // Every operator is a sum over the neighbours with weights g_ij (tangent at i) and l_ij:
-//   ∇_s f_i = Σ_j (f_j − f_i) g_ij,  ∇_s·v_i = Σ_j (v_j − v_i)·g_ij,  ∇²_s f_i = Σ_j (f_j − f_i) l_ij.
+//   ∇_s f_i = Σ_j (f_j − f_i) g_ij,  ∇_s·v_i = Σ_j (v_j − v_i)·g_ij,  ∇²_s f_i = Σ_j (f_j − f_i)
+//   l_ij.
 // The operator kind sets the weights:
 //   kSph           the paper's: g = A_j ∇W_ij, l = A_j 2|∇W_ij|/|x̃_ij| (Brookshaw), A_j = 1/δ_j.
 //   kCorrectedSph  g = L_i A_j ∇W_ij, L_i = (Σ_j A_j ∇W_ij x̃_ijᵀ)⁻¹ on the tangent plane (Bonet

@@ -7,26 +7,12 @@
 #include <limits>
 #include <vector>
 
-#include "core/flow/mac_interpolation.h"
+#include "core/flow/point_velocity.h"
 #include "core/flow/views_of.h"
 #include "cpu/tracking/mlsls_tracker.h"
 #include "cpu/tracking/region_parallel.h"
 
 namespace bubblesim::cpu {
-namespace {
-
-template <int D>
-Vec<D> velocityAt(const ConstMacView& u, const Vec<D>& x) {
-  double world[3] = {0.0, 0.0, 0.0}, g[3], v[3];
-  for (int a = 0; a < D; ++a) world[a] = x[a];
-  gridCoordinate(u.shape, world, g);
-  sampleVelocityAt(u, g, v);
-  Vec<D> out;
-  for (int a = 0; a < D; ++a) out[a] = v[a];
-  return out;
-}
-
-}  // namespace
 
 MlslsSettings MlslsSettings::fromScene(const Scene& scene) {
   MlslsSettings s;
@@ -105,9 +91,7 @@ void ParticleAdvection<D>::run(SimState<D>& state, double dt) {
             gradient_n[b] =
                 (velocityAt<D>(u, x + offset) - velocityAt<D>(u, x - offset)).dot(normal) / (2 * h);
           }
-          const Vec<D> x1 = x + dt * velocityAt<D>(u, x);
-          const Vec<D> x2 = 0.75 * x + 0.25 * (x1 + dt * velocityAt<D>(u, x1));
-          x = x / 3.0 + 2.0 / 3.0 * (x2 + dt * velocityAt<D>(u, x2));
+          x = rk3Step<D>(u, x, dt);
           const Vec<D> turned = normal - dt * gradient_n;
           if (turned.squaredNorm() > 0) normal = turned.normalized();
         }

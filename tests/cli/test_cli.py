@@ -316,7 +316,8 @@ class BadScenes(CliTestCase):
                                 "/events/0/merge/1", "names no region")
         self.assert_scene_fails(tiny(events=[{"frame": 9, "merge": ["bub", "pool"]}]),
                                 "/events/0/frame", "past the run's last frame")
-        self.assert_scene_fails(tiny(interfacial_flow={}), "/interfacial_flow", "not supported yet")
+        self.assert_scene_fails(tiny(interfacial_flow={"thickness": 0}), "/interfacial_flow/thickness",
+                                "must be within (0, 1]")
         self.assert_scene_fails(tiny(**{"output/grids": {"particles": True},
                                         "method/tracker": "levelset"}),
                                 "/output/grids/particles", "levelset tracker has no particles")

@@ -186,7 +186,12 @@ BAD_DOCUMENTS = [
     ("particles_with_levelset", edit(base_2d, ("/output", {"grids": {"particles": True}}),
                                      ("/method", {"tracker": "levelset"})),
      "/output/grids/particles: the levelset tracker has no particles"),
-    ("interfacial_flow", edit(base_2d, ("/interfacial_flow", {})), "/interfacial_flow: not supported yet"),
+    ("interfacial_flow_thickness_0", edit(base_2d, ("/interfacial_flow", {"thickness": 0})),
+     "/interfacial_flow/thickness: must be within (0, 1]"),
+    ("interfacial_flow_spacing_too_fine", edit(base_2d, ("/interfacial_flow", {"spacing": 0.05})),
+     "/interfacial_flow/spacing: must be >= 0.1"),
+    ("interfacial_flow_unknown_key", edit(base_2d, ("/interfacial_flow", {"rupture": 1e-8})),
+     '/interfacial_flow/rupture: unknown key "rupture"'),
     ("emitter_rate_0", edit(base_2d, ("/emitters", [dict(EMITTER, rate=0)])),
      "/emitters/0/rate: must be within (0, 1e+06]"),
     ("emitter_without_box", edit(base_2d, ("/emitters", [{k: v for k, v in EMITTER.items()
@@ -270,6 +275,9 @@ GOOD_DOCUMENTS = [
             {"type": "circle", "center": [0.5, 0.5], "radius": 0.2},
             {"type": "halfspace", "point": [0.6, 0.5], "normal": [1, 0]}]}))),
     ("source", edit(base_3d, ("/sources", [SOURCE]))),
+    ("interfacial_flow_defaults", edit(base_2d, ("/interfacial_flow", {}))),
+    ("interfacial_flow_every_key", edit(base_3d, ("/interfacial_flow", {
+        "thickness": 5e-7, "surfactant": 2e-6, "spacing": 0.25}))),
     ("source_from_a_side_for_a_while", edit(base_3d, ("/sources", [
         dict(SOURCE, side="x-", centre=[1.0, 0.5], start=0.01, stop=0.05)]))),
     ("comment_lines", edit(base_2d, ("/$comment", ["line one", "line two"]))),

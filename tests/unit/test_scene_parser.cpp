@@ -197,11 +197,27 @@ TEST(TestSceneParser, CircleIsTwoDimensional) {
   EXPECT_EQ(errorPointer(doc), "/regions/1/shape/type");
 }
 
-TEST(TestSceneParser, BlocksOfLaterStagesAreNotSupportedYet) {
+TEST(TestSceneParser, InterfacialFlowTakesItsDefaultsAndNeedsAnInterface) {
   json doc = bubbleScene2D();
   doc["interfacial_flow"] = json::object();
+  const Scene scene = parseScene(doc, "t");
+  ASSERT_TRUE(scene.interfacial_flow);
+  EXPECT_EQ(scene.interfacial_flow->thickness, 1e-6);
+  EXPECT_EQ(scene.interfacial_flow->surfactant, 0.0);
+  EXPECT_EQ(scene.interfacial_flow->spacing, 0.5);
+  EXPECT_EQ(scene.resolved["interfacial_flow"]["spacing"], 0.5);
+  EXPECT_TRUE(plansStage(scene, StageId::kInterfacialFlow));
+  EXPECT_FALSE(plansStage(parseScene(bubbleScene2D(), "t"), StageId::kInterfacialFlow));
+  doc["interfacial_flow"]["thickness"] = -1e-6;
+  EXPECT_EQ(errorPointer(doc), "/interfacial_flow/thickness");
+  doc["interfacial_flow"] = {{"spacing", 3}};
+  EXPECT_EQ(errorPointer(doc), "/interfacial_flow/spacing");
+  doc["interfacial_flow"] = {{"rupture", 1e-8}};
+  EXPECT_EQ(errorPointer(doc), "/interfacial_flow/rupture");
+  doc["interfacial_flow"] = json::object();
+  doc["regions"] = json::array();
   EXPECT_EQ(errorPointer(doc), "/interfacial_flow");
-  EXPECT_NE(errorText(doc).find("not supported yet"), std::string::npos);
+  EXPECT_NE(errorText(doc).find("needs an interface"), std::string::npos);
 }
 
 // An emitter of air bubbles (dx = 1/32) in bubbleScene2D's water.

@@ -1,0 +1,73 @@
+#include "core/io/film_points.h"
+
+#include <cmath>
+#include <vector>
+
+#include <openvdb/points/PointConversion.h>
+
+#include "core/flow/point_velocity.h"
+#include "core/flow/views_of.h"
+#include "core/grid/math_constants.h"
+#include "core/io/up_axis.h"
+
+namespace bubblesim {
+namespace {
+
+template <typename T>
+void addAttribute(openvdb::points::PointDataGrid& grid, const openvdb::tools::PointIndexGrid& index,
+                  const char* name, const std::vector<T>& values) {
+  namespace vp = openvdb::points;
+  vp::appendAttribute<T>(grid.tree(), name);
+  vp::populateAttribute(grid.tree(), index.tree(), name, vp::PointAttributeVector<T>(values));
+}
+
+}  // namespace
+
+template <int D>
+openvdb::points::PointDataGrid::Ptr filmPointGrid(const FilmParticles<D>& film,
+                                                  const MacField<D>& velocity,
+                                                  const openvdb::math::Transform::Ptr& transform,
+                                                  bool z_up) {
+  const ConstMacView u = constView(velocity);
+  const std::size_t n = film.size();
+  std::vector<openvdb::Vec3f> positions(n), velocities(n);
+  std::vector<float> thickness(n), surfactant(n), pscale(n);
+  std::vector<std::int64_t> ids(film.id.begin(), film.id.end());
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec<D> v = velocityAt<D>(u, film.position[p]);
+    openvdb::Vec3f x(0.0f), w(0.0f);
+    for (int a = 0; a < D; ++a) {
+      x[a] = static_cast<float>(film.position[p][a]);
+      w[a] = static_cast<float>(v[a]);
+    }
+    positions[p] = toFrameAxes(x, z_up);
+    velocities[p] = toFrameAxes(w, z_up);
+    thickness[p] = static_cast<float>(film.thickness[p]);
+    surfactant[p] = static_cast<float>(film.concentration[p]);
+    pscale[p] = static_cast<float>(D == 3 ? std::sqrt(film.area[p] / kPi) : 0.5 * film.area[p]);
+  }
+  namespace vp = openvdb::points;
+  const vp::PointAttributeVector<openvdb::Vec3f> position_list(positions);
+  const auto index = openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(
+      position_list, *transform);
+  openvdb::points::PointDataGrid::Ptr grid =
+      vp::createPointDataGrid<vp::NullCodec, vp::PointDataGrid>(*index, position_list, *transform);
+  addAttribute(*grid, *index, "v", velocities);
+  addAttribute(*grid, *index, "id", ids);
+  addAttribute(*grid, *index, "thickness", thickness);
+  addAttribute(*grid, *index, "surfactant", surfactant);
+  addAttribute(*grid, *index, "pscale", pscale);
+  grid->setName("film");
+  return grid;
+}
+
+template openvdb::points::PointDataGrid::Ptr filmPointGrid<2>(const FilmParticles<2>&,
+                                                              const MacField<2>&,
+                                                              const openvdb::math::Transform::Ptr&,
+                                                              bool);
+template openvdb::points::PointDataGrid::Ptr filmPointGrid<3>(const FilmParticles<3>&,
+                                                              const MacField<3>&,
+                                                              const openvdb::math::Transform::Ptr&,
+                                                              bool);
+
+}  // namespace bubblesim

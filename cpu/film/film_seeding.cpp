@@ -1,0 +1,97 @@
+#include "cpu/film/film_seeding.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/sim/seeded_draw.h"
+#include "cpu/film/interface_projection.h"
+#include "cpu/film/surface_sph.h"
+
+namespace bubblesim::cpu {
+
+// The kernel's support in spacings: about 27 neighbours on a surface (docs/validation.md
+// "Surface operators").
+constexpr double kSupportSpacings = 3.0;
+
+template <int D>
+FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& grid,
+                          const InterfacialFlowSpec& spec, std::uint64_t seed) {
+  const double s = spec.spacing * grid.dx();
+  Index<D> points;
+  std::size_t total = 1;
+  for (int a = 0; a < D; ++a) {
+    points[a] = static_cast<int>(std::ceil(grid.size()[a] / s));
+    total *= static_cast<std::size_t>(points[a]);
+  }
+  // Slab by slab along the last axis (the lattice can hold many more points than the film),
+  // each slab's points in parallel, appended in lattice order.
+  const std::size_t slab = total / static_cast<std::size_t>(points[D - 1]);
+  std::vector<Vec<D>> where(slab), normal(slab);
+  std::vector<char> kept(slab);
+  FilmParticles<D> film;
+  for (std::size_t first = 0; first < total; first += slab) {
+    std::fill(kept.begin(), kept.end(), 0);
+#pragma omp parallel for schedule(dynamic, 1024)
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(slab); ++k) {
+      std::size_t rest = first + static_cast<std::size_t>(k);
+      std::uint64_t draw = splitMix64(seed ^ 0xF11Aull) ^ static_cast<std::uint64_t>(rest);
+      Vec<D> x;
+      for (int a = 0; a < D; ++a) {
+        const auto i = static_cast<double>(rest % static_cast<std::size_t>(points[a]));
+        rest /= static_cast<std::size_t>(points[a]);
+        x[a] = grid.origin()[a] + (i + unitDraw(draw)) * s;
+      }
+      // Only cells near an interface (φ_G within a cell and a half of it) can hold one.
+      if (interfaces.phi_global(grid.cellContaining(x)) < -1.5 * grid.dx()) continue;
+      const ClosestInterface<D> near = closestInterface(interfaces, grid, x);
+      // Within s/2 of it, ψ/|∇ψ| the distance (ψ is one only where φ_a = −φ_b exactly).
+      if (!near.found || !(std::abs(near.psi) < 0.5 * s * near.gradient.norm())) continue;
+      Vec<D> m;
+      if (!projectOntoInterface(interfaces, grid, x, m)) continue;
+      where[static_cast<std::size_t>(k)] = x;
+      normal[static_cast<std::size_t>(k)] = m;
+      kept[static_cast<std::size_t>(k)] = 1;
+    }
+    for (std::size_t k = 0; k < slab; ++k) {
+      if (!kept[k]) continue;
+      film.position.push_back(where[k]);
+      film.normal.push_back(normal[k]);
+      film.id.push_back(film.next_id++);
+    }
+  }
+  // Each point stands for s^(D−1) of interface (the slab's density), an unbiased share of the
+  // film's area; the particles' own areas A (number density) are biased by the sampling's
+  // disorder, so η = V/A starts near, not at, η₀ (docs/validation.md "Film particles").
+  const double share = std::pow(s, D - 1);
+  film.volume.assign(film.size(), spec.thickness * share);
+  film.surfactant.assign(film.size(), spec.surfactant * share);
+  updateFilmGeometry(film, s);
+  return film;
+}
+
+template <int D>
+void updateFilmGeometry(FilmParticles<D>& film, double spacing) {
+  film.area.clear();
+  film.thickness.clear();
+  film.concentration.clear();
+  if (film.empty()) return;
+  const SurfaceSph<D> sph(film.position, film.normal, kSupportSpacings * spacing,
+                          SurfaceOperator::kSph);
+  film.area = sph.area();
+  film.thickness.resize(film.size());
+  film.concentration.resize(film.size());
+  for (std::size_t p = 0; p < film.size(); ++p) {
+    film.thickness[p] = film.volume[p] / film.area[p];
+    film.concentration[p] = film.surfactant[p] / film.area[p];
+  }
+}
+
+template FilmParticles<2> seedFilm<2>(const InterfaceState<2>&, const Grid<2>&,
+                                      const InterfacialFlowSpec&, std::uint64_t);
+template FilmParticles<3> seedFilm<3>(const InterfaceState<3>&, const Grid<3>&,
+                                      const InterfacialFlowSpec&, std::uint64_t);
+template void updateFilmGeometry<2>(FilmParticles<2>&, double);
+template void updateFilmGeometry<3>(FilmParticles<3>&, double);
+
+}  // namespace bubblesim::cpu

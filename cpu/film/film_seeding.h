@@ -1,0 +1,27 @@
+// \brief The film's first particles (docs/method.md §6, "Film particles"): a jittered lattice of
+// spacing s (the scene's spacing in cells) over the grid; every lattice point within s/2 of an
+// interface (|ψ| < s/2, cpu/film/interface_projection.h) is projected onto it. A slab of
+// thickness s holds 1/s^(D−1) points per unit of interface, the spacing's density, so each
+// particle's volume and surfactant are η₀s^(D−1) and Γ₀s^(D−1): the film's totals are η₀ and Γ₀
+// times the interface's area (in expectation). The jitter is drawn per lattice point
+// from the scene seed (core/sim/seeded_draw.h): the same particles for any thread count.
+#pragma once
+
+#include <cstdint>
+
+#include "core/particles/film_particles.h"
+#include "core/regions/interface_state.h"
+#include "core/scene/scene.h"
+
+namespace bubblesim::cpu {
+
+template <int D>
+FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& grid,
+                          const InterfacialFlowSpec& spec, std::uint64_t seed);
+
+// A, η = V/A and Γ = c/A of every particle, A = 1/δ from its neighbours on the film
+// (cpu/film/surface_sph.h, support three spacings).
+template <int D>
+void updateFilmGeometry(FilmParticles<D>& film, double spacing);
+
+}  // namespace bubblesim::cpu
