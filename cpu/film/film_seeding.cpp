@@ -14,6 +14,41 @@ namespace bubblesim::cpu {
 // "Surface operators").
 constexpr double kSupportSpacings = 3.0;
 
+// Relaxation steps and their size (docs/validation.md "Film particles": on the seeded sphere the
+// spread of the areas falls from 20% to 3.5% in 40 steps of 0.4).
+constexpr int kEvenOutSteps = 40;
+constexpr double kEvenOutStep = 0.4;
+
+// Evens out the seeded particles, the purpose of the paper's redistribution (appendix C eq. 4),
+// by explicit steps down the gradient of the relative number density ε = δ/δ̄:
+// x ← x − c s² ∇_s ε, each followed by the projection back onto the interface. A particle the
+// projection cannot place stays where it was.
+template <int D>
+void evenOut(FilmParticles<D>& film, const InterfaceState<D>& interfaces, const Grid<D>& grid,
+             double s) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(film.size());
+  for (int step = 0; step < kEvenOutSteps && n > 0; ++step) {
+    const SurfaceSph<D> sph(film.position, film.normal, kSupportSpacings * s,
+                            SurfaceOperator::kSph);
+    std::vector<double> relative = sph.numberDensity();
+    double mean = 0.0;
+    for (double d : relative) mean += d;
+    mean /= static_cast<double>(relative.size());
+    for (double& d : relative) d /= mean;
+    const std::vector<Vec<D>> gradient = sph.gradient(relative);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t p = 0; p < n; ++p) {
+      const auto i = static_cast<std::size_t>(p);
+      Vec<D> x = film.position[i] - kEvenOutStep * s * s * gradient[i];
+      Vec<D> normal = film.normal[i];
+      if (projectOntoInterface(interfaces, grid, x, normal)) {
+        film.position[i] = x;
+        film.normal[i] = normal;
+      }
+    }
+  }
+}
+
 template <int D>
 FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& grid,
                           const InterfacialFlowSpec& spec, std::uint64_t seed) {
@@ -60,12 +95,16 @@ FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& gr
       film.id.push_back(film.next_id++);
     }
   }
-  // Each point stands for s^(D−1) of interface (the slab's density), an unbiased share of the
-  // film's area; the particles' own areas A (number density) are biased by the sampling's
-  // disorder, so η = V/A starts near, not at, η₀ (docs/validation.md "Film particles").
-  const double share = std::pow(s, D - 1);
-  film.volume.assign(film.size(), spec.thickness * share);
-  film.surfactant.assign(film.size(), spec.surfactant * share);
+  evenOut(film, interfaces, grid, s);
+  // After evening out, each particle's area stands for its share of the film: the film starts at
+  // η₀ and Γ₀ everywhere.
+  film.volume.assign(film.size(), 0.0);
+  film.surfactant.assign(film.size(), 0.0);
+  updateFilmGeometry(film, s);
+  for (std::size_t p = 0; p < film.size(); ++p) {
+    film.volume[p] = spec.thickness * film.area[p];
+    film.surfactant[p] = spec.surfactant * film.area[p];
+  }
   updateFilmGeometry(film, s);
   return film;
 }

@@ -79,21 +79,36 @@ double sum(const std::vector<double>& v) {
 
 class TestFilmParticles : public ::testing::TestWithParam<std::string> {};
 
-// Seeded at half a cell: 1/s² particles per unit of area (3D), their volume η₀ and surfactant
-// Γ₀ times the sphere's area, to the sampling's noise (~3200 points: 2%); each on the sphere to
-// 0.05 cells (the initial level set's zero lies that close to it).
+// Seeded at half a cell: 1/s² particles per unit of area (3D) to the sampling's noise (~3200
+// points: 3%); each on the sphere to 0.05 cells (the initial level set's zero lies that close to
+// it); every one at η₀ and Γ₀ (V = η₀A, c = Γ₀A with its own area A). The areas sum to the
+// sphere's within 4%: the number-density estimate misses 2.6% on the evened-out film
+// (docs/validation.md "Film particles"), so the film's volume does too.
 TEST_P(TestFilmParticles, SeededOnTheSphereWithTheFilmsVolume) {
   FilmRun<3> run(rotatingBubble(3, GetParam()));
   const FilmParticles<3>& film = run.film();
   const double area = 4.0 * kPi * kRadius * kRadius, s = 0.5 / 32;
   EXPECT_NEAR(film.size() / (area / (s * s)), 1.0, 0.03);
-  EXPECT_NEAR(sum<3>(film.volume) / (kThickness * area), 1.0, 0.02);
-  EXPECT_NEAR(sum<3>(film.surfactant) / (kSurfactant * area), 1.0, 0.02);
+  EXPECT_NEAR(sum<3>(film.area) / area, 1.0, 0.04);
+  EXPECT_NEAR(sum<3>(film.volume) / (kThickness * sum<3>(film.area)), 1.0, 1e-12);
+  EXPECT_NEAR(sum<3>(film.surfactant) / (kSurfactant * sum<3>(film.area)), 1.0, 1e-12);
   EXPECT_LT(largestOffset(film), 0.05);
-  // Thickness from each particle's own area: near η₀, biased by the sampling (docs).
-  double mean = sum<3>(film.thickness) / film.size();
-  EXPECT_NEAR(mean / kThickness, 1.0, 0.15);
-  for (std::size_t p = 0; p < film.size(); ++p) EXPECT_EQ(film.id[p], static_cast<long>(p));
+  for (std::size_t p = 0; p < film.size(); ++p) {
+    EXPECT_NEAR(film.thickness[p] / kThickness, 1.0, 1e-12);
+    EXPECT_NEAR(film.concentration[p] / kSurfactant, 1.0, 1e-12);
+    EXPECT_EQ(film.id[p], static_cast<long>(p));
+  }
+}
+
+// Evening out the seeded points brings the spread of their areas (standard deviation over mean)
+// from 20% (the projected lattice) to 3.5%; the test asks for under 5%.
+TEST(TestFilmParticles3D, TheSeededFilmIsEvenedOut) {
+  FilmRun<3> run(rotatingBubble(3, "levelset"));
+  const std::vector<double>& a = run.film().area;
+  const double mean = sum<3>(a) / a.size();
+  double var = 0.0;
+  for (double x : a) var += (x - mean) * (x - mean);
+  EXPECT_LT(std::sqrt(var / a.size()) / mean, 0.05);
 }
 
 // Four frames of the rotation (a full turn is 6.3 s: a sixth of one): no particle is lost, each
@@ -135,12 +150,13 @@ INSTANTIATE_TEST_SUITE_P(BothTrackers, TestFilmParticles, ::testing::Values("mls
                          [](const auto& tracker) { return tracker.param; });
 
 // In 2D the seeding's count of ~100 points is as noisy as a jittered lattice's intersection with
-// a slab: about ±√N (here +7%), hence the 10%.
+// a slab: about ±√N (here +7%), hence the 10%. The evened-out points' lengths sum to the
+// circle's within 2%.
 TEST(TestFilmParticles2D, ACircleHasItsFilmToo) {
   FilmRun<2> run(rotatingBubble(2, "mlsls"));
   const double length = 2.0 * kPi * kRadius, s = 0.5 / 32;
   EXPECT_NEAR(run.film().size() / (length / s), 1.0, 0.1);
-  EXPECT_NEAR(sum<2>(run.film().volume) / (kThickness * length), 1.0, 0.1);
+  EXPECT_NEAR(sum<2>(run.film().area) / length, 1.0, 0.02);
   run.pipeline.simulation.advanceFrame();
   EXPECT_LT(largestOffset(run.film()), 0.05);
 }
