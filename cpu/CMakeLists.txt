@@ -33,6 +33,7 @@ add_library(bubblesim_cpu STATIC
   film/surface_sph.cpp
   film/interface_projection.cpp
   film/film_seeding.cpp
+  film/film_flow.cpp
   film/interfacial_flow.cpp)
 target_link_libraries(bubblesim_cpu PUBLIC bubblesim_core OpenMP::OpenMP_CXX
                                     PRIVATE bubblesim_warnings)

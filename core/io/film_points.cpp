@@ -34,7 +34,8 @@ openvdb::points::PointDataGrid::Ptr filmPointGrid(const FilmParticles<D>& film,
   std::vector<float> thickness(n), surfactant(n), pscale(n);
   std::vector<std::int64_t> ids(film.id.begin(), film.id.end());
   for (std::size_t p = 0; p < n; ++p) {
-    const Vec<D> v = velocityAt<D>(u, film.position[p]);
+    const Vec<D>& n_p = film.normal[p];
+    const Vec<D> v = n_p.dot(velocityAt<D>(u, film.position[p])) * n_p + film.velocity[p];
     openvdb::Vec3f x(0.0f), w(0.0f);
     for (int a = 0; a < D; ++a) {
       x[a] = static_cast<float>(film.position[p][a]);

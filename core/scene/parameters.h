@@ -357,6 +357,14 @@ inline constexpr Parameter kFilmSpacing =
         .defaultsTo(0.5)
         .atLeast(0.1)
         .atMost(2);
+inline constexpr Parameter kFilmTemperature =
+    declare("/interfacial_flow/temperature", T::kNumber, "film temperature T (R T Gamma), K")
+        .defaultsTo(293.15)
+        .physical(0, 1e4, true);
+inline constexpr Parameter kFilmDensity =
+    declare("/interfacial_flow/density", T::kNumber, "density of the film's liquid, kg/m^3")
+        .defaultsTo(1000.0)
+        .physical(1e-6, 1e8);
 // Also the viscosity solve's tolerance and iteration limit (cpu/flow/viscosity.h).
 inline constexpr Parameter kPressureTolerance =
     declare("/method/pressure/tolerance", T::kNumber, "relative residual at which the solve stops")
@@ -437,6 +445,8 @@ inline constexpr const Parameter* kParameters[] = {
     &param::kFilmThickness,
     &param::kFilmSurfactant,
     &param::kFilmSpacing,
+    &param::kFilmTemperature,
+    &param::kFilmDensity,
 };
 
 // The defaults that depend on the scene. n_seed: 8 along a 2D interface, 16 on a 3D one.

@@ -164,6 +164,8 @@ struct InterfacialFlowSpec {
   double thickness = 0.0;   // η₀, m
   double surfactant = 0.0;  // Γ₀, mol/m²
   double spacing = 0.0;     // between film particles, cells
+  double temperature = 0.0;  // T, K: the Marangoni stress R̄T∇Γ
+  double density = 0.0;      // ρ of the film's liquid, kg/m³
 };
 
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.

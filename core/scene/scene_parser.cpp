@@ -630,6 +630,8 @@ InterfacialFlowSpec parseInterfacialFlow(JsonObject o, const Scene& scene) {
   film.thickness = o.number(param::kFilmThickness);
   film.surfactant = o.number(param::kFilmSurfactant);
   film.spacing = o.number(param::kFilmSpacing);
+  film.temperature = o.number(param::kFilmTemperature);
+  film.density = o.number(param::kFilmDensity);
   o.rejectUnknownKeys();
   return film;
 }

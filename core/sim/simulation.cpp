@@ -312,9 +312,13 @@ std::vector<char> Simulation<D>::saveState() const {
   if (scene_.interfacial_flow) {  // scenes without films keep their checkpoints' layout
     putPoints<D>(out, s.film.position);
     putPoints<D>(out, s.film.normal);
+    putPoints<D>(out, s.film.velocity);
     putVector(out, s.film.volume);
     putVector(out, s.film.surfactant);
     putVector(out, s.film.id);
+    putVector(out, s.film.area);  // the derived ones too: the next substep's limit reads them
+    putVector(out, s.film.thickness);
+    putVector(out, s.film.concentration);
     put<std::int64_t>(out, s.film.next_id);
   }
   put<std::uint64_t>(out, stages_.size());
@@ -375,13 +379,18 @@ void Simulation<D>::loadState(const std::vector<char>& bytes) {
     film = FilmParticles<D>();
     getPoints<D>(p, end, film.position);
     getPoints<D>(p, end, film.normal);
+    getPoints<D>(p, end, film.velocity);
     getVector(p, end, film.volume);
     getVector(p, end, film.surfactant);
     getVector(p, end, film.id);
+    getVector(p, end, film.area);
+    getVector(p, end, film.thickness);
+    getVector(p, end, film.concentration);
     film.next_id = get<std::int64_t>(p, end);
     const std::size_t n = film.position.size();
-    if (film.normal.size() != n || film.volume.size() != n || film.surfactant.size() != n ||
-        film.id.size() != n)
+    if (film.normal.size() != n || film.velocity.size() != n || film.volume.size() != n ||
+        film.surfactant.size() != n || film.id.size() != n || film.area.size() != n ||
+        film.thickness.size() != n || film.concentration.size() != n)
       throw StateFormatError("film particle attributes do not match the positions");
   }
   if (get<std::uint64_t>(p, end) != stages_.size())

@@ -5,14 +5,12 @@
 #include <vector>
 
 #include "core/sim/seeded_draw.h"
+#include "cpu/film/film_flow.h"
 #include "cpu/film/interface_projection.h"
+#include "cpu/film/surface_kernel.h"
 #include "cpu/film/surface_sph.h"
 
 namespace bubblesim::cpu {
-
-// The kernel's support in spacings: about 27 neighbours on a surface (docs/validation.md
-// "Surface operators").
-constexpr double kSupportSpacings = 3.0;
 
 // Relaxation steps and their size (docs/validation.md "Film particles": on the seeded sphere the
 // spread of the areas falls from 20% to 3.5% in 40 steps of 0.4).
@@ -20,26 +18,23 @@ constexpr int kEvenOutSteps = 40;
 constexpr double kEvenOutStep = 0.4;
 
 // Evens out the seeded particles, the purpose of the paper's redistribution (appendix C eq. 4),
-// by explicit steps down the gradient of the relative number density ε = δ/δ̄:
-// x ← x − c s² ∇_s ε, each followed by the projection back onto the interface. A particle the
-// projection cannot place stays where it was.
+// towards the balance of a uniform surface pressure (pressureForces with q = A²), which is also
+// where a film of uniform Γ starts at rest: steps x ← x + c s² F_i/A_i, each followed by the
+// projection back onto the interface. A particle the projection cannot place stays where it
+// was.
 template <int D>
 void evenOut(FilmParticles<D>& film, const InterfaceState<D>& interfaces, const Grid<D>& grid,
              double s) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(film.size());
   for (int step = 0; step < kEvenOutSteps && n > 0; ++step) {
-    const SurfaceSph<D> sph(film.position, film.normal, kSupportSpacings * s,
-                            SurfaceOperator::kSph);
-    std::vector<double> relative = sph.numberDensity();
-    double mean = 0.0;
-    for (double d : relative) mean += d;
-    mean /= static_cast<double>(relative.size());
-    for (double& d : relative) d /= mean;
-    const std::vector<Vec<D>> gradient = sph.gradient(relative);
+    const SurfaceSph<D> sph = filmOperators(film, s);
+    std::vector<double> q(film.size());  // A_i²: a uniform surface pressure
+    for (std::size_t i = 0; i < film.size(); ++i) q[i] = sph.area()[i] * sph.area()[i];
+    const std::vector<Vec<D>> forces = pressureForces(sph, q);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const auto i = static_cast<std::size_t>(p);
-      Vec<D> x = film.position[i] - kEvenOutStep * s * s * gradient[i];
+      Vec<D> x = film.position[i] + kEvenOutStep * s * s * forces[i] / sph.area()[i];
       Vec<D> normal = film.normal[i];
       if (projectOntoInterface(interfaces, grid, x, normal)) {
         film.position[i] = x;
@@ -92,6 +87,7 @@ FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& gr
       if (!kept[k]) continue;
       film.position.push_back(where[k]);
       film.normal.push_back(normal[k]);
+      film.velocity.push_back(Vec<D>::Zero());
       film.id.push_back(film.next_id++);
     }
   }
@@ -110,14 +106,14 @@ FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& gr
 }
 
 template <int D>
-void updateFilmGeometry(FilmParticles<D>& film, double spacing) {
-  film.area.clear();
-  film.thickness.clear();
-  film.concentration.clear();
-  if (film.empty()) return;
-  const SurfaceSph<D> sph(film.position, film.normal, kSupportSpacings * spacing,
-                          SurfaceOperator::kSph);
-  film.area = sph.area();
+SurfaceSph<D> filmOperators(const FilmParticles<D>& film, double spacing) {
+  return SurfaceSph<D>(film.position, film.normal, kFilmSupportSpacings * spacing,
+                       SurfaceOperator::kLeastSquares);
+}
+
+template <int D>
+void updateFilmGeometry(FilmParticles<D>& film, const SurfaceSph<D>& operators) {
+  film.area = operators.area();
   film.thickness.resize(film.size());
   film.concentration.resize(film.size());
   for (std::size_t p = 0; p < film.size(); ++p) {
@@ -126,10 +122,23 @@ void updateFilmGeometry(FilmParticles<D>& film, double spacing) {
   }
 }
 
+template <int D>
+void updateFilmGeometry(FilmParticles<D>& film, double spacing) {
+  film.area.clear();
+  film.thickness.clear();
+  film.concentration.clear();
+  if (film.empty()) return;
+  updateFilmGeometry(film, filmOperators(film, spacing));
+}
+
 template FilmParticles<2> seedFilm<2>(const InterfaceState<2>&, const Grid<2>&,
                                       const InterfacialFlowSpec&, std::uint64_t);
 template FilmParticles<3> seedFilm<3>(const InterfaceState<3>&, const Grid<3>&,
                                       const InterfacialFlowSpec&, std::uint64_t);
+template SurfaceSph<2> filmOperators<2>(const FilmParticles<2>&, double);
+template SurfaceSph<3> filmOperators<3>(const FilmParticles<3>&, double);
+template void updateFilmGeometry<2>(FilmParticles<2>&, const SurfaceSph<2>&);
+template void updateFilmGeometry<3>(FilmParticles<3>&, const SurfaceSph<3>&);
 template void updateFilmGeometry<2>(FilmParticles<2>&, double);
 template void updateFilmGeometry<3>(FilmParticles<3>&, double);
 

@@ -14,6 +14,7 @@
 #include "core/particles/film_particles.h"
 #include "core/regions/interface_state.h"
 #include "core/scene/scene.h"
+#include "cpu/film/surface_sph.h"
 
 namespace bubblesim::cpu {
 
@@ -21,8 +22,14 @@ template <int D>
 FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& grid,
                           const InterfacialFlowSpec& spec, std::uint64_t seed);
 
-// A, η = V/A and Γ = c/A of every particle, A = 1/δ from its neighbours on the film
-// (cpu/film/surface_sph.h, support three spacings).
+// The film's operators on its particles as they are: least squares, support kFilmSupportSpacings
+// spacings (cpu/film/surface_sph.h).
+template <int D>
+SurfaceSph<D> filmOperators(const FilmParticles<D>& film, double spacing);
+
+// A, η = V/A and Γ = c/A of every particle, A = 1/δ from its neighbours on the film.
+template <int D>
+void updateFilmGeometry(FilmParticles<D>& film, const SurfaceSph<D>& operators);
 template <int D>
 void updateFilmGeometry(FilmParticles<D>& film, double spacing);
 

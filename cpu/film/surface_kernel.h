@@ -8,6 +8,11 @@
 
 namespace bubblesim::cpu {
 
+// The film's support h in particle spacings: at 3 the kernel's sum over an even row of particles
+// answers a stretch 1.6% too weakly (a Marangoni wave 0.8% slow); at 4, 0.1% (docs/validation.md
+// "Film flow").
+inline constexpr double kFilmSupportSpacings = 4.0;
+
 template <int M>
 struct WendlandC2 {
   static_assert(M == 1 || M == 2, "a film is a curve or a surface");

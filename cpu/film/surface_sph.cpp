@@ -17,6 +17,7 @@ SurfaceSph<D>::SurfaceSph(const std::vector<Vec<D>>& position, const std::vector
   if (position.size() != normal.size())
     throw std::invalid_argument("SurfaceSph: one normal per point");
   if (!(support > 0.0)) throw std::invalid_argument("SurfaceSph: the support must be > 0");
+  support_ = support;
   buildNeighbours(position, normal, support);
   setSphWeights(support);
   if (kind == SurfaceOperator::kSph) return;
@@ -140,9 +141,11 @@ bool SurfaceSph<D>::setLeastSquaresWeights(std::size_t i, const Vec<D>& normal, 
   if (count < kBasis) return false;
   const Eigen::LDLT<Eigen::Matrix<double, kBasis, kBasis>> ldlt(a);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-8)) return false;
+  const Eigen::Matrix<double, kBasis, kBasis> inverse =
+      ldlt.solve(Eigen::Matrix<double, kBasis, kBasis>::Identity());
   for (std::uint32_t s = start_[i]; s < start_[i + 1]; ++s) {
     Neighbour& n = neighbours_[s];
-    const Basis share = ldlt.solve(kernel.value(n.offset.norm()) * basis(n.offset));
+    const Basis share = inverse * (kernel.value(n.offset.norm()) * basis(n.offset));
     n.grad = e * share.template head<D - 1>() / support;
     if constexpr (D == 2)
       n.laplace = share[1] / (support * support);

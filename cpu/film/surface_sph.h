@@ -47,12 +47,21 @@ class SurfaceSph {
   // Points that kept the corrected SPH weights (kLeastSquares only: too few neighbours).
   std::size_t fallbacks() const { return fallbacks_; }
 
+  double support() const { return support_; }
+  // f(j, x̃_ij) for every neighbour j of point i (i itself excluded), in a fixed order.
+  template <typename F>
+  void forEachNeighbour(std::size_t i, F&& f) const {
+    for (std::uint32_t s = start_[i]; s < start_[i + 1]; ++s)
+      f(static_cast<std::size_t>(neighbours_[s].j), neighbours_[s].offset);
+  }
+
   std::vector<Vec<D>> gradient(const std::vector<double>& f) const;  // tangent at each x_i
   std::vector<double> divergence(const std::vector<Vec<D>>& v) const;
   std::vector<double> laplacian(const std::vector<double>& f) const;
 
  private:
   struct Neighbour {
+    Neighbour() {}  // user-provided: resize() leaves the entries to buildNeighbours, unzeroed
     std::uint32_t j;
     Vec<D> offset;   // x̃_ij
     Vec<D> grad;     // g_ij
@@ -67,6 +76,7 @@ class SurfaceSph {
   std::vector<std::uint32_t> start_;  // i -> first entry in neighbours_; size n + 1
   std::vector<Neighbour> neighbours_;
   std::vector<double> density_, area_;
+  double support_ = 0.0;
   std::size_t fallbacks_ = 0;
 };
 
