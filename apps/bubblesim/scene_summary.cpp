@@ -20,6 +20,18 @@ void printVector(std::ostream& out, const Point& p, int d) {
   out << ")";
 }
 
+// "<label><dt> s<when>, >= N substep(s) per frame", with a warning past /time/max_substeps; nothing
+// for an unlimited one.
+void printSubstepLimit(std::ostream& out, const char* label, const TimeStepLimit& limit,
+                       const char* when, const Scene& scene) {
+  if (!std::isfinite(limit.dt)) return;
+  const int substeps = static_cast<int>(std::ceil(1.0 / scene.time.fps / limit.dt - 1e-9));
+  out << label << limit.dt << " s" << when << ", >= " << substeps << " substep(s) per frame";
+  if (substeps > scene.time.max_substeps)
+    out << "  WARNING: more than /time/max_substeps = " << scene.time.max_substeps;
+  out << "\n";
+}
+
 template <int D>
 FrameSizeEstimate printRegions(const Scene& scene, std::ostream& out) {
   const Grid<D> grid = sceneGrid<D>(scene);
@@ -35,16 +47,10 @@ FrameSizeEstimate printRegions(const Scene& scene, std::ostream& out) {
   out << "interfaces:   " << formatBytes(static_cast<double>(state.bytes()))
       << " (chi_G, phi_G, regional level sets)\n";
   // With the films between an emitter's bubbles.
-  const TimeStepLimit cap =
-      capillaryLimit(regionsOfTheRun(scene), scene.surface_tension, grid.dx());
-  if (std::isfinite(cap.dt)) {
-    const double frame_dt = 1.0 / scene.time.fps;
-    const int substeps = static_cast<int>(std::ceil(frame_dt / cap.dt - 1e-9));
-    out << "capillary dt: " << cap.dt << " s, >= " << substeps << " substep(s) per frame";
-    if (substeps > scene.time.max_substeps)
-      out << "  WARNING: more than /time/max_substeps = " << scene.time.max_substeps;
-    out << "\n";
-  }
+  printSubstepLimit(out, "capillary dt: ",
+                    capillaryLimit(regionsOfTheRun(scene), scene.surface_tension, grid.dx()), "",
+                    scene);
+  printSubstepLimit(out, "film dt:      ", filmStartLimit(scene), " at the start", scene);
   return estimateFrameSize(state, scene.output, scene.method.particles_per_cell, grid);
 }
 

@@ -160,12 +160,16 @@ struct SourceSpec {
 
 // /interfacial_flow (docs/scene-format.md "interfacial_flow"): the film particles L seeded on
 // every interface at the start.
+inline constexpr double kGasConstant = 8.314462618;  // R̄, J/(mol K) (CODATA 2018, exact)
+
 struct InterfacialFlowSpec {
   double thickness = 0.0;   // η₀, m
   double surfactant = 0.0;  // Γ₀, mol/m²
   double spacing = 0.0;     // between film particles, cells
   double temperature = 0.0;  // T, K: the Marangoni stress R̄T∇Γ
   double density = 0.0;      // ρ of the film's liquid, kg/m³
+
+  double rt() const { return kGasConstant * temperature; }  // R̄T, J/mol
 };
 
 // The enums' first values are param::kTrackerNames' and kAdvectionNames' first, the defaults.

@@ -61,29 +61,56 @@ RegionTable regionsOfTheRun(const Scene& scene) {
   return table;
 }
 
+TimeStepLimit filmStartLimit(const Scene& scene) {
+  TimeStepLimit limit;
+  if (!scene.interfacial_flow) return limit;
+  const InterfacialFlowSpec& film = *scene.interfacial_flow;
+  const double spacing = film.spacing * scene.domain.dx;
+  double g2 = 0.0;
+  for (int a = 0; a < scene.dimension; ++a)
+    g2 += scene.gravity[static_cast<std::size_t>(a)] * scene.gravity[static_cast<std::size_t>(a)];
+  limit.name = "film";
+  limit.dt = std::min(filmSignalLimit(spacing, filmWaveSpeed(film.rt(), film.surfactant,
+                                                             film.density, film.thickness)),
+                      filmGravityLimit(spacing, std::sqrt(g2)));
+  return limit;
+}
+
 void requireFeasibleSubsteps(const Scene& scene) {
-  if (scene.velocity.prescribed) return;  // a kinematic scene runs no surface tension
-  const TimeStepLimit capillary =
-      capillaryLimit(regionsOfTheRun(scene), scene.surface_tension, scene.domain.dx);
+  // A kinematic scene runs no surface tension; a film limits it all the same.
+  TimeStepLimit binding = filmStartLimit(scene);
+  if (!scene.velocity.prescribed) {
+    const TimeStepLimit capillary =
+        capillaryLimit(regionsOfTheRun(scene), scene.surface_tension, scene.domain.dx);
+    if (capillary.dt < binding.dt) binding = capillary;
+  }
+  if (!std::isfinite(binding.dt)) return;
   const double frame_dt = 1.0 / scene.time.fps;
-  const double needed = std::ceil(frame_dt / capillary.dt * (1 - 1e-9));
+  const double needed = std::ceil(frame_dt / binding.dt * (1 - 1e-9));
   if (needed <= scene.time.max_substeps) return;
   // Suggest only values the scene format accepts: past them the grid is too fine for the
   // surface tension at any frame rate.
   const double substeps_limit = param::kMaxSubsteps.maximum.value;
-  const double fps_needed = frame_dt / capillary.dt * scene.time.fps / scene.time.max_substeps;
+  const double fps_needed = frame_dt / binding.dt * scene.time.fps / scene.time.max_substeps;
   std::ostringstream msg;
-  msg << "the capillary limit (dt = " << capillary.dt << " s at surface_tension "
-      << scene.surface_tension << ", dx " << scene.domain.dx << ") needs " << needed
-      << " substeps per frame of 1/fps = " << frame_dt << " s; ";
+  if (binding.name == "film")
+    msg << "the film limit (dt = " << binding.dt << " s: its Marangoni wave at "
+        << "/interfacial_flow/surfactant and thickness, or gravity, at a spacing of "
+        << scene.interfacial_flow->spacing * scene.domain.dx << " m) needs " << needed
+        << " substeps per frame of 1/fps = " << frame_dt << " s; ";
+  else
+    msg << "the capillary limit (dt = " << binding.dt << " s at surface_tension "
+        << scene.surface_tension << ", dx " << scene.domain.dx << ") needs " << needed
+        << " substeps per frame of 1/fps = " << frame_dt << " s; ";
   if (needed <= substeps_limit) msg << "raise /time/max_substeps to " << needed;
   if (fps_needed <= param::kFps.maximum.value)
     msg << (needed <= substeps_limit ? ", or " : "") << "raise /time/fps to " << fps_needed
         << " or more";
   if (needed > substeps_limit && fps_needed > param::kFps.maximum.value)
     msg << "no /time/max_substeps (at most " << substeps_limit << ") or /time/fps (at most "
-        << param::kFps.maximum.value
-        << ") can hold it: coarsen /domain/resolution or lower /surface_tension";
+        << param::kFps.maximum.value << ") can hold it: coarsen /domain/resolution"
+        << (binding.name == "film" ? " or /interfacial_flow/spacing"
+                                   : " or lower /surface_tension");
   throw SceneError("/time/max_substeps", msg.str());
 }
 

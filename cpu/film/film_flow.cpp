@@ -1,5 +1,6 @@
 #include "cpu/film/film_flow.h"
 
+#include "core/sim/time_step_limits.h"
 #include "cpu/film/surface_kernel.h"
 
 #include <algorithm>
@@ -49,17 +50,15 @@ template <int D>
 TimeStepLimit filmTimeStepLimit(const FilmParticles<D>& film, double spacing,
                                 const FilmFlowConstants<D>& constants) {
   double fastest = 0.0;
-  for (std::size_t p = 0; p < film.size(); ++p) {
-    const double wave = std::sqrt(2.0 * constants.rt * std::max(film.concentration[p], 0.0) /
-                                  (constants.density * film.thickness[p]));
-    fastest = std::max(fastest, wave + film.velocity[p].norm());
-  }
+  for (std::size_t p = 0; p < film.size(); ++p)
+    fastest = std::max(fastest, filmWaveSpeed(constants.rt, film.concentration[p],
+                                              constants.density, film.thickness[p]) +
+                                    film.velocity[p].norm());
   TimeStepLimit limit;
   limit.name = "film";
-  if (fastest > 0.0) limit.dt = 0.5 * spacing / fastest;
-  // From rest, gravity along the film takes a particle half a spacing in sqrt(s/|g|).
-  const double g = constants.gravity.norm();
-  if (g > 0.0 && !film.empty()) limit.dt = std::min(limit.dt, std::sqrt(0.1 * spacing / g));
+  if (film.empty()) return limit;
+  limit.dt = std::min(filmSignalLimit(spacing, fastest),
+                      filmGravityLimit(spacing, constants.gravity.norm()));
   return limit;
 }
 

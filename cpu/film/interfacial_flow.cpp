@@ -13,9 +13,6 @@
 
 namespace bubblesim::cpu {
 
-// R, J/(mol K) (CODATA 2018, exact).
-constexpr double kGasConstant = 8.314462618;
-
 // u turned into the plane normal to n, its speed kept (a particle carried along a curved film
 // keeps its speed; cutting off the normal part instead would slow it by O(|u|Δt/R)² a substep).
 template <int D>
@@ -28,7 +25,7 @@ Vec<D> turnedIntoPlane(const Vec<D>& u, const Vec<D>& n) {
 template <int D>
 InterfacialFlow<D>::InterfacialFlow(const Scene& scene)
     : spec_(*scene.interfacial_flow), seed_(scene.seed) {
-  constants_.rt = kGasConstant * spec_.temperature;
+  constants_.rt = spec_.rt();
   constants_.density = spec_.density;
   for (int a = 0; a < D; ++a) constants_.gravity[a] = scene.gravity[static_cast<std::size_t>(a)];
 }

@@ -102,4 +102,32 @@ TEST(TestTimeStepLimits, InfeasibleCapillaryLimitIsASceneError) {
   EXPECT_NO_THROW(requireFeasibleSubsteps(parseScene(doc, "t")));
 }
 
+// The film's explicit limit at its start: half a spacing for the Marangoni wave sqrt(2R̄TΓ/(ρη)),
+// and sqrt(0.1 s/|g|) under gravity; a scene whose film needs more substeps than it allows is
+// rejected at /time/max_substeps, naming the film.
+TEST(TestTimeStepLimits, TheFilmsLimitAtTheStartAndTheRejection) {
+  nlohmann::json doc = testing::bubbleScene2D();
+  doc["gravity"] = {0.0, 0.0};
+  doc["interfacial_flow"] = {{"thickness", 1e-6}, {"surfactant", 1e-6}, {"spacing", 0.5}};
+  const Scene scene = parseScene(doc, "t");
+  const double s = 0.5 * scene.domain.dx, rt = 8.314462618 * 293.15;
+  const double c = std::sqrt(2.0 * rt * 1e-6 / (1000.0 * 1e-6));
+  const TimeStepLimit film = filmStartLimit(scene);
+  EXPECT_EQ(film.name, "film");
+  EXPECT_NEAR(film.dt, 0.5 * s / c, 1e-15);
+  doc["gravity"] = {0.0, -9.81};
+  doc["interfacial_flow"]["surfactant"] = 0.0;
+  EXPECT_NEAR(filmStartLimit(parseScene(doc, "t")).dt, std::sqrt(0.1 * s / 9.81), 1e-15);
+  doc["interfacial_flow"]["surfactant"] = 1e-6;
+  doc["time"] = {{"fps", 24}, {"max_substeps", 10}};
+  try {
+    requireFeasibleSubsteps(parseScene(doc, "t"));
+    FAIL() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.where(), "/time/max_substeps");
+    EXPECT_NE(std::string(e.what()).find("the film limit"), std::string::npos);
+  }
+  EXPECT_FALSE(std::isfinite(filmStartLimit(parseScene(testing::bubbleScene2D(), "t")).dt));
+}
+
 }  // namespace bubblesim
