@@ -13,7 +13,7 @@
 namespace bubblesim::cpu {
 
 // Relaxation steps and their size (docs/validation.md "Film particles": on the seeded sphere the
-// spread of the areas falls from 20% to 3.5% in 40 steps of 0.4).
+// spread of the areas falls from 20% to 6.4% in 40 steps of 0.4).
 constexpr int kEvenOutSteps = 40;
 constexpr double kEvenOutStep = 0.4;
 

@@ -2,11 +2,12 @@
 // spacing s (the scene's spacing in cells) over the grid; every lattice point within s/2 of an
 // interface (|ψ| < s/2, cpu/film/interface_projection.h) is projected onto it. A slab of
 // thickness s holds 1/s^(D−1) points per unit of interface, the spacing's density. The points
-// are then evened out by 40 steps down the gradient of their number density (the purpose of
-// the paper's redistribution, appendix C eq. 4), and each particle's volume and surfactant are
-// η₀A and Γ₀A with its area A on the film (cpu/film/surface_sph.h): the film starts at η₀ and
-// Γ₀ everywhere. The jitter is drawn per lattice point
-// from the scene seed (core/sim/seeded_draw.h): the same particles for any thread count.
+// are then evened out by 40 steps towards the balance of a uniform surface pressure (the
+// purpose of the paper's redistribution, appendix C eq. 4; cpu/film/film_flow.h), and each
+// particle's volume and surfactant are η₀A and Γ₀A with its area A on the film
+// (cpu/film/surface_sph.h): the film starts at η₀ and Γ₀ everywhere. The jitter is drawn per
+// lattice point from the scene seed (core/sim/seeded_draw.h): the same particles for any thread
+// count.
 #pragma once
 
 #include <cstdint>
