@@ -3,26 +3,13 @@
 #include <cmath>
 #include <vector>
 
-#include <openvdb/points/PointConversion.h>
-
 #include "core/flow/point_velocity.h"
 #include "core/flow/views_of.h"
 #include "core/grid/math_constants.h"
+#include "core/io/point_grid.h"
 #include "core/io/up_axis.h"
 
 namespace bubblesim {
-namespace {
-
-template <typename T>
-void addAttribute(openvdb::points::PointDataGrid& grid, const openvdb::tools::PointIndexGrid& index,
-                  const char* name, const std::vector<T>& values) {
-  namespace vp = openvdb::points;
-  vp::appendAttribute<T>(grid.tree(), name);
-  vp::populateAttribute(grid.tree(), index.tree(), name, vp::PointAttributeVector<T>(values));
-}
-
-}  // namespace
-
 template <int D>
 openvdb::points::PointDataGrid::Ptr filmPointGrid(const FilmParticles<D>& film,
                                                   const MacField<D>& velocity,
@@ -47,17 +34,13 @@ openvdb::points::PointDataGrid::Ptr filmPointGrid(const FilmParticles<D>& film,
     surfactant[p] = static_cast<float>(film.concentration[p]);
     pscale[p] = static_cast<float>(D == 3 ? std::sqrt(film.area[p] / kPi) : 0.5 * film.area[p]);
   }
-  namespace vp = openvdb::points;
-  const vp::PointAttributeVector<openvdb::Vec3f> position_list(positions);
-  const auto index = openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(
-      position_list, *transform);
-  openvdb::points::PointDataGrid::Ptr grid =
-      vp::createPointDataGrid<vp::NullCodec, vp::PointDataGrid>(*index, position_list, *transform);
-  addAttribute(*grid, *index, "v", velocities);
-  addAttribute(*grid, *index, "id", ids);
-  addAttribute(*grid, *index, "thickness", thickness);
-  addAttribute(*grid, *index, "surfactant", surfactant);
-  addAttribute(*grid, *index, "pscale", pscale);
+  PointGridBuilder points(positions, transform);
+  points.add("v", velocities);
+  points.add("id", ids);
+  points.add("thickness", thickness);
+  points.add("surfactant", surfactant);
+  points.add("pscale", pscale);
+  openvdb::points::PointDataGrid::Ptr grid = points.grid();
   grid->setName("film");
   return grid;
 }

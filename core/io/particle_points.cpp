@@ -2,8 +2,7 @@
 
 #include <string>
 
-#include <openvdb/points/PointConversion.h>
-
+#include "core/io/point_grid.h"
 #include "core/io/up_axis.h"
 
 namespace bubblesim {
@@ -27,19 +26,10 @@ openvdb::points::PointDataGrid::Ptr particlePointGrid(
       regions.push_back(static_cast<int>(id));
     }
   }
-  namespace vp = openvdb::points;
-  const vp::PointAttributeVector<openvdb::Vec3f> position_list(positions);
-  const auto index = openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(
-      position_list, *transform);
-  // NullCodec: positions stay full float (voxel-relative), as the solver had them.
-  openvdb::points::PointDataGrid::Ptr grid =
-      vp::createPointDataGrid<vp::NullCodec, vp::PointDataGrid>(*index, position_list, *transform);
-  vp::appendAttribute<openvdb::Vec3f>(grid->tree(), "N");
-  vp::populateAttribute(grid->tree(), index->tree(), "N",
-                        vp::PointAttributeVector<openvdb::Vec3f>(normals));
-  vp::appendAttribute<int>(grid->tree(), "region");
-  vp::populateAttribute(grid->tree(), index->tree(), "region",
-                        vp::PointAttributeVector<int>(regions));
+  PointGridBuilder points(positions, transform);
+  points.add("N", normals);
+  points.add("region", regions);
+  openvdb::points::PointDataGrid::Ptr grid = points.grid();
   grid->setName("particles");
   grid->insertMeta("region_names", openvdb::StringMetadata(table.namesInIdOrder()));
   return grid;
