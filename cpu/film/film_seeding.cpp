@@ -108,7 +108,7 @@ FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& gr
 template <int D>
 SurfaceSph<D> filmOperators(const FilmParticles<D>& film, double spacing) {
   return SurfaceSph<D>(film.position, film.normal, kFilmSupportSpacings * spacing,
-                       SurfaceOperator::kLeastSquares);
+                       SurfaceOperator::kSph);
 }
 
 template <int D>

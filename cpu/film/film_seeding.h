@@ -23,8 +23,9 @@ template <int D>
 FilmParticles<D> seedFilm(const InterfaceState<D>& interfaces, const Grid<D>& grid,
                           const InterfacialFlowSpec& spec, std::uint64_t seed);
 
-// The film's operators on its particles as they are: least squares, support kFilmSupportSpacings
-// spacings (cpu/film/surface_sph.h).
+// The film's neighbours, areas and kernel on its particles as they are, support
+// kFilmSupportSpacings spacings (cpu/film/surface_sph.h). The film uses no operator's weights
+// (its force is pressureForces), so they are the cheapest kind's, kSph.
 template <int D>
 SurfaceSph<D> filmOperators(const FilmParticles<D>& film, double spacing);
 
